@@ -1,0 +1,2 @@
+# Benchmarks: each prints its figure beside a baseline measured in the same run.
+add_subdirectory(dynamics)

@@ -1,0 +1,4 @@
+# The processes of AAM-VDT and the bus glue they share.
+add_subdirectory(bus)
+add_subdirectory(runtime)
+add_subdirectory(vdt)

@@ -1,0 +1,45 @@
+#include "vdt/bus/qos.hpp"
+
+namespace vdt::bus {
+namespace dds = eprosima::fastdds::dds;
+namespace {
+
+template <class Qos>
+void apply_common(Qos& qos, const QosSpec& spec, bool keyed) {
+  qos.reliability().kind =
+      spec.reliability == Reliability::Reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind =
+      spec.durability == Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = spec.depth;
+  auto& limits = qos.resource_limits();
+  limits.max_samples_per_instance = spec.depth;
+  limits.max_instances = keyed ? kMaxInstances : 1;
+  limits.max_samples = limits.max_instances * spec.depth;
+  limits.allocated_samples = std::min(limits.max_samples, 256);
+  if (spec.liveliness_lease.count() > 0) {
+    qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    const double lease_s = static_cast<double>(spec.liveliness_lease.count()) / 1000.0;
+    qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(lease_s);
+    // Assert three times per lease so that one lost announcement does not end a live writer.
+    qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(lease_s / 3.0);
+  }
+}
+
+}  // namespace
+
+dds::DataWriterQos writer_qos(const QosSpec& spec, bool keyed) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  apply_common(qos, spec, keyed);
+  // Synchronous publication keeps latency low on this host; large samples would need asynchronous mode.
+  qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+dds::DataReaderQos reader_qos(const QosSpec& spec, bool keyed) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  apply_common(qos, spec, keyed);
+  return qos;
+}
+
+}  // namespace vdt::bus

@@ -1,0 +1,4 @@
+# The service runtime: options, config, bus participant, health, events, clean stop.
+vdt_add_library(vdt_runtime
+  SOURCES src/service.cpp src/health.cpp
+  DEPS vdt::bus vdt::app vdt::config)

@@ -1,0 +1,5 @@
+# Unit tests live in tests/unit/<library>, tests with real processes in tests/integration.
+add_subdirectory(unit)
+if(VDT_WITH_BUS)
+  add_subdirectory(integration)
+endif()

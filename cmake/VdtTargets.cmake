@@ -47,7 +47,18 @@ function(vdt_add_test name)
     set(ARG_LABELS unit)
   endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  # Each test binary gets a DDS domain of its own, so that tests running in parallel never see each other.
+  get_property(domain GLOBAL PROPERTY VDT_NEXT_TEST_DOMAIN)
+  if(NOT domain)
+    set(domain 100)
+  endif()
+  math(EXPR next "${domain} + 1")
+  if(next GREATER 232)
+    message(FATAL_ERROR "more test binaries than DDS domains (100..232): group some tests")
+  endif()
+  set_property(GLOBAL PROPERTY VDT_NEXT_TEST_DOMAIN ${next})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+                                          ENVIRONMENT "VDT_DOMAIN_ID=${domain}")
 endfunction()
 
 # vdt_add_bench(name SOURCES ... DEPS ...): a benchmark program under build/bench (never run by CTest).

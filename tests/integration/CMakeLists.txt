@@ -1,1 +1,9 @@
 # Tests that start real processes on a real DDS bus and real UDP sockets.
+add_executable(runtime_probe runtime_probe.cpp)
+target_link_libraries(runtime_probe PRIVATE vdt::runtime)
+set_target_properties(runtime_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+vdt_target_defaults(runtime_probe)
+
+vdt_add_test(test_runtime_processes SOURCES test_runtime_processes.cpp
+  DEPS vdt::bus vdt::test_support LABELS integration TIMEOUT 300)
+add_dependencies(test_runtime_processes runtime_probe vdt)

@@ -1,0 +1,1 @@
+vdt_add_bench(bench_dynamics_integrators SOURCES bench_dynamics_integrators.cpp DEPS vdt::dynamics)

@@ -1,0 +1,3 @@
+# The processes the main job starts, one per line: program (in build/bin) and its arguments.
+# Paths are relative to the repository root. The tele-operation scenario replaces this list once it exists.
+aerodb-service --config config/aerodb-service.yaml

@@ -1,0 +1,24 @@
+# Rigid-body 6-DOF dynamics, CVODE / RK4 integrators, ISA atmosphere, wind and ground contact.
+vdt_add_library(vdt_dynamics
+  SOURCES
+    src/errors.cpp
+    src/mass_properties.cpp
+    src/quaternion.cpp
+    src/rigid_body.cpp
+    src/printed_equations.cpp
+    src/cvode_integrator.cpp
+    src/rk4_integrator.cpp
+    src/atmosphere.cpp
+    src/gust.cpp
+    src/dryden.cpp
+    src/wind.cpp
+    src/ground_contact.cpp
+  DEPS
+    Eigen3::Eigen
+  PRIVATE_DEPS
+    SUNDIALS::cvode_shared
+    SUNDIALS::nvecserial_shared
+    SUNDIALS::sunnonlinsolfixedpoint_shared
+    SUNDIALS::sunlinsoldense_shared
+    SUNDIALS::sunmatrixdense_shared
+)

@@ -1,0 +1,220 @@
+#include "compression.hpp"
+
+#include <lz4frame.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "vdt/mcap/error.hpp"
+
+namespace vdt::mcap::detail {
+
+std::optional<Compression> parse_compression(std::string_view name) {
+  if (name.empty()) return Compression::kNone;
+  if (name == "zstd") return Compression::kZstd;
+  if (name == "lz4") return Compression::kLz4;
+  return std::nullopt;
+}
+
+namespace {
+// LZ4 cannot expand a byte into more than 255 (plus frame and block headers).
+std::uint64_t max_lz4_output(std::size_t compressed) {
+  return 255ull * compressed + 1024;
+}
+
+struct ZstdCDelete {
+  void operator()(ZSTD_CCtx* c) const { ZSTD_freeCCtx(c); }
+};
+struct ZstdDDelete {
+  void operator()(ZSTD_DCtx* c) const { ZSTD_freeDCtx(c); }
+};
+struct Lz4DDelete {
+  void operator()(LZ4F_dctx* c) const { LZ4F_freeDecompressionContext(c); }
+};
+}  // namespace
+
+struct ChunkCompressor::Contexts {
+  std::unique_ptr<ZSTD_CCtx, ZstdCDelete> zstd;  // LZ4F_compressFrame needs no context of ours
+};
+
+ChunkCompressor::ChunkCompressor(Compression compression, int level)
+    : compression_(compression), level_(level), ctx_(std::make_unique<Contexts>()) {
+  if (compression_ == Compression::kZstd) {
+    ctx_->zstd.reset(ZSTD_createCCtx());
+    if (!ctx_->zstd) throw McapError(ErrorKind::kIo, "<zstd>", 0, "cannot create a zstd compression context");
+  }
+}
+
+ChunkCompressor::~ChunkCompressor() = default;
+ChunkCompressor::ChunkCompressor(ChunkCompressor&&) noexcept = default;
+ChunkCompressor& ChunkCompressor::operator=(ChunkCompressor&&) noexcept = default;
+
+std::size_t ChunkCompressor::compress(std::span<const std::uint8_t> in, Bytes& out) {
+  const std::size_t at = out.size();
+  switch (compression_) {
+    case Compression::kNone:
+      out.insert(out.end(), in.begin(), in.end());
+      return in.size();
+    case Compression::kZstd: {
+      out.resize(at + ZSTD_compressBound(in.size()));
+      const std::size_t n =
+          ZSTD_compressCCtx(ctx_->zstd.get(), out.data() + at, out.size() - at, in.data(), in.size(), level_);
+      if (ZSTD_isError(n)) throw McapError(ErrorKind::kIo, "<zstd>", 0, ZSTD_getErrorName(n));
+      out.resize(at + n);
+      return n;
+    }
+    case Compression::kLz4: {
+      LZ4F_preferences_t prefs{};
+      prefs.compressionLevel = level_;
+      prefs.frameInfo.contentSize = in.size();  // lets readers size their buffer from the frame alone
+      out.resize(at + LZ4F_compressFrameBound(in.size(), &prefs));
+      const std::size_t n =
+          LZ4F_compressFrame(out.data() + at, out.size() - at, in.data(), in.size(), &prefs);
+      if (LZ4F_isError(n)) throw McapError(ErrorKind::kIo, "<lz4>", 0, LZ4F_getErrorName(n));
+      out.resize(at + n);
+      return n;
+    }
+  }
+  return 0;
+}
+
+struct ChunkDecompressor::Contexts {
+  std::unique_ptr<ZSTD_DCtx, ZstdDDelete> zstd;
+  std::unique_ptr<LZ4F_dctx, Lz4DDelete> lz4;
+
+  ZSTD_DCtx* z() {
+    if (!zstd) zstd.reset(ZSTD_createDCtx());
+    return zstd.get();
+  }
+  LZ4F_dctx* l() {
+    if (!lz4) {
+      LZ4F_dctx* c = nullptr;
+      if (LZ4F_isError(LZ4F_createDecompressionContext(&c, LZ4F_VERSION))) return nullptr;
+      lz4.reset(c);
+    }
+    LZ4F_resetDecompressionContext(lz4.get());
+    return lz4.get();
+  }
+};
+
+ChunkDecompressor::ChunkDecompressor() : ctx_(std::make_unique<Contexts>()) {}
+ChunkDecompressor::~ChunkDecompressor() = default;
+ChunkDecompressor::ChunkDecompressor(ChunkDecompressor&&) noexcept = default;
+ChunkDecompressor& ChunkDecompressor::operator=(ChunkDecompressor&&) noexcept = default;
+
+void ChunkDecompressor::decompress(std::string_view compression, std::span<const std::uint8_t> in,
+                                   std::uint64_t expected_size, Bytes& out, const std::string& file,
+                                   std::uint64_t offset) {
+  const auto kind = parse_compression(compression);
+  if (!kind)
+    throw McapError(ErrorKind::kUnknownCompression, file, offset,
+                    "chunk compression '" + std::string(compression) + "' is not one of \"\", zstd, lz4");
+  auto bad = [&](const std::string& why) {
+    throw McapError(ErrorKind::kMalformed, file, offset, std::string(compression) + " chunk: " + why);
+  };
+  // Check the claimed size against the payload before allocating for it: a damaged size field must not
+  // turn into a multi-gigabyte allocation.
+  if (*kind == Compression::kNone && in.size() != expected_size)
+    bad("uncompressed chunk holds " + std::to_string(in.size()) + " bytes, header says " +
+        std::to_string(expected_size));
+  if (*kind == Compression::kZstd) {
+    const unsigned long long frame = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (frame == ZSTD_CONTENTSIZE_ERROR) bad("payload is not a zstd frame");
+    if (frame != ZSTD_CONTENTSIZE_UNKNOWN && frame != expected_size)
+      bad("zstd frame holds " + std::to_string(frame) + " bytes, header says " +
+          std::to_string(expected_size));
+  }
+  if (*kind == Compression::kLz4 && expected_size > max_lz4_output(in.size()))
+    bad("header claims " + std::to_string(expected_size) + " bytes from " + std::to_string(in.size()) +
+        " compressed, beyond what LZ4 can expand to");
+  out.resize(static_cast<std::size_t>(expected_size));
+  switch (*kind) {
+    case Compression::kNone:
+      if (!in.empty()) std::memcpy(out.data(), in.data(), in.size());
+      return;
+    case Compression::kZstd: {
+      const std::size_t n = ZSTD_decompressDCtx(ctx_->z(), out.data(), out.size(), in.data(), in.size());
+      if (ZSTD_isError(n)) bad(ZSTD_getErrorName(n));
+      if (n != expected_size)
+        bad("decoded " + std::to_string(n) + " bytes, header says " + std::to_string(expected_size));
+      return;
+    }
+    case Compression::kLz4: {
+      LZ4F_dctx* d = ctx_->l();
+      if (d == nullptr) bad("cannot create an LZ4 frame decompression context");
+      std::size_t src_done = 0;
+      std::size_t dst_done = 0;
+      while (true) {
+        std::size_t dst_size = out.size() - dst_done;
+        std::size_t src_size = in.size() - src_done;
+        const std::size_t hint =
+            LZ4F_decompress(d, out.data() + dst_done, &dst_size, in.data() + src_done, &src_size, nullptr);
+        if (LZ4F_isError(hint)) bad(LZ4F_getErrorName(hint));
+        src_done += src_size;
+        dst_done += dst_size;
+        if (hint == 0) break;  // frame complete
+        if (src_done == in.size() || (dst_size == 0 && src_size == 0)) bad("LZ4 frame ends early");
+      }
+      if (dst_done != expected_size)
+        bad("decoded " + std::to_string(dst_done) + " bytes, header says " + std::to_string(expected_size));
+      return;
+    }
+  }
+}
+
+Bytes ChunkDecompressor::decompress_prefix(std::string_view compression, std::span<const std::uint8_t> in,
+                                           std::uint64_t max_size) {
+  Bytes out;
+  const auto kind = parse_compression(compression);
+  if (!kind) return out;
+  if (*kind == Compression::kNone) max_size = std::min<std::uint64_t>(max_size, in.size());
+  if (*kind == Compression::kLz4) max_size = std::min<std::uint64_t>(max_size, max_lz4_output(in.size()));
+  if (*kind == Compression::kZstd) {
+    const unsigned long long frame = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (frame == ZSTD_CONTENTSIZE_ERROR) return out;
+    if (frame != ZSTD_CONTENTSIZE_UNKNOWN) max_size = std::min<std::uint64_t>(max_size, frame);
+  }
+  out.resize(static_cast<std::size_t>(max_size));
+  std::size_t produced = 0;
+  switch (*kind) {
+    case Compression::kNone:
+      produced = std::min<std::size_t>(in.size(), out.size());
+      if (produced > 0) std::memcpy(out.data(), in.data(), produced);
+      break;
+    case Compression::kZstd: {
+      ZSTD_DCtx* d = ctx_->z();
+      ZSTD_DCtx_reset(d, ZSTD_reset_session_only);
+      ZSTD_inBuffer src{in.data(), in.size(), 0};
+      ZSTD_outBuffer dst{out.data(), out.size(), 0};
+      while (src.pos < src.size && dst.pos < dst.size) {
+        const std::size_t before_in = src.pos;
+        const std::size_t before_out = dst.pos;
+        const std::size_t r = ZSTD_decompressStream(d, &dst, &src);
+        if (ZSTD_isError(r) || r == 0 || (src.pos == before_in && dst.pos == before_out)) break;
+      }
+      produced = dst.pos;
+      break;
+    }
+    case Compression::kLz4: {
+      LZ4F_dctx* d = ctx_->l();
+      if (d == nullptr) break;
+      std::size_t src_done = 0;
+      while (src_done < in.size() && produced < out.size()) {
+        std::size_t dst_size = out.size() - produced;
+        std::size_t src_size = in.size() - src_done;
+        const std::size_t hint =
+            LZ4F_decompress(d, out.data() + produced, &dst_size, in.data() + src_done, &src_size, nullptr);
+        if (LZ4F_isError(hint)) break;
+        src_done += src_size;
+        produced += dst_size;
+        if (hint == 0 || (src_size == 0 && dst_size == 0)) break;
+      }
+      break;
+    }
+  }
+  out.resize(produced);
+  return out;
+}
+
+}  // namespace vdt::mcap::detail

@@ -1,0 +1,1 @@
+vdt_add_test(test_config SOURCES test_config.cpp DEPS vdt::config)

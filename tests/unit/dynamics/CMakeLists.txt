@@ -1,0 +1,6 @@
+vdt_add_test(test_dynamics_rigid_body SOURCES test_dynamics_rigid_body.cpp DEPS vdt::dynamics)
+vdt_add_test(test_dynamics_printed_equations SOURCES test_dynamics_printed_equations.cpp DEPS vdt::dynamics)
+vdt_add_test(test_dynamics_integrators SOURCES test_dynamics_integrators.cpp DEPS vdt::dynamics)
+vdt_add_test(test_dynamics_atmosphere SOURCES test_dynamics_atmosphere.cpp DEPS vdt::dynamics)
+vdt_add_test(test_dynamics_wind SOURCES test_dynamics_wind.cpp DEPS vdt::dynamics)
+vdt_add_test(test_dynamics_ground_contact SOURCES test_dynamics_ground_contact.cpp DEPS vdt::dynamics)

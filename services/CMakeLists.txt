@@ -2,3 +2,4 @@
 add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(vdt)
+add_subdirectory(aerodb-service)

@@ -7,9 +7,8 @@ vdt_add_library(vdt_aero
     src/table.cpp
     src/aerodb.cpp
     src/aerodb_io.cpp
-    src/sha256.cpp
     src/body_loads.cpp
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json vdt::hash)
 
 add_subdirectory(generator)

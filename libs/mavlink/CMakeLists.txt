@@ -6,9 +6,9 @@ vdt_add_library(vdt_mavlink
     src/parser_stats.cpp
     src/sender.cpp
     src/serialize.cpp
-    src/sha256.cpp
     src/signing.cpp
-    src/verifier.cpp)
+    src/verifier.cpp
+  DEPS vdt::hash)
 
 # Coverage instrumentation for the libFuzzer build (tests/fuzz); needs clang as the compiler.
 if(VDT_FUZZ)

@@ -7,3 +7,8 @@ vdt_target_defaults(runtime_probe)
 vdt_add_test(test_runtime_processes SOURCES test_runtime_processes.cpp
   DEPS vdt::bus vdt::test_support LABELS integration TIMEOUT 300)
 add_dependencies(test_runtime_processes runtime_probe vdt)
+
+vdt_add_test(test_aerodb_service SOURCES test_aerodb_service.cpp
+  DEPS vdt::bus vdt::aero vdt::test_support LABELS integration TIMEOUT 120)
+add_dependencies(test_aerodb_service aerodb-service kp2_aerodb)
+

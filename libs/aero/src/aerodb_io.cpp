@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "vdt/aero/error.hpp"
-#include "vdt/aero/sha256.hpp"
+#include "vdt/hash/sha256.hpp"
 
 namespace vdt::aero {
 namespace {
@@ -232,7 +232,7 @@ std::vector<std::uint8_t> canonical_bytes(const AeroDb& db) {
 }
 
 std::string content_checksum(const AeroDb& db) {
-  return sha256_hex(canonical_bytes(db));
+  return hash::sha256_hex(canonical_bytes(db));
 }
 
 std::string serialize_aerodb(const AeroDb& db) {

@@ -169,6 +169,13 @@ double Node::get_degrees(std::string_view key, double lo_deg, double hi_deg, dou
   return has(key) ? get_degrees(key, lo_deg, hi_deg) : fallback_rad;
 }
 
+std::filesystem::path Node::get_path(std::string_view key) const {
+  std::filesystem::path p = get<std::string>(key);
+  if (p.empty()) child(key).fail("expected a file path, found an empty value");
+  if (p.is_relative() && state_->source.front() != '<') p = std::filesystem::path(state_->source).parent_path() / p;
+  return p.lexically_normal();
+}
+
 std::string Node::get_choice(std::string_view key, const std::vector<std::string>& choices) const {
   Node n = child(key);
   auto v = n.as<std::string>();

@@ -5,9 +5,12 @@
 #include <string>
 
 #include "vdt/mavlink/error.hpp"
-#include "vdt/mavlink/sha256.hpp"
+#include "vdt/hash/sha256.hpp"
 
 namespace vdt::mavlink {
+
+using hash::Sha256;
+using hash::sha256;
 namespace {
 
 int hex_value(char c) noexcept {

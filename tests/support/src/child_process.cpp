@@ -28,8 +28,8 @@ std::string read_file(const std::filesystem::path& p) {
 
 ChildProcess::ChildProcess(const std::filesystem::path& program, std::vector<std::string> args,
                            std::map<std::string, std::string> extra_env) {
-  char tmpl[] = "/tmp/vdt-test-XXXXXX";
-  if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+  std::string tmpl = (std::filesystem::temp_directory_path() / "vdt-test-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
   dir_ = tmpl;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);

@@ -1,4 +1,4 @@
-vdt_add_test(test_aero_table SOURCES test_aero_table.cpp test_aero_sha256.cpp DEPS vdt::aero)
+vdt_add_test(test_aero_table SOURCES test_aero_table.cpp DEPS vdt::aero)
 vdt_add_test(test_aero_io SOURCES test_aero_io.cpp aero_test_db.cpp
              DEPS vdt::aero nlohmann_json::nlohmann_json)
 vdt_add_test(test_aero_buildup SOURCES test_aero_buildup.cpp test_aero_body_loads.cpp aero_test_db.cpp

@@ -12,50 +12,13 @@
 namespace vdt::mavlink {
 namespace {
 
+using hash::Sha256;
+using hash::sha256;
+
 using test::ManualClock;
 using test::parse_all;
 
-std::string hex(std::span<const std::uint8_t> bytes) {
-  static constexpr char kDigits[] = "0123456789abcdef";
-  std::string s;
-  for (const std::uint8_t b : bytes) {
-    s += kDigits[b >> 4];
-    s += kDigits[b & 0xF];
-  }
-  return s;
-}
-
-TEST(MavlinkSha256, Fips180Vectors) {
-  EXPECT_EQ(hex(sha256(std::string_view(""))),
-            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(hex(sha256(std::string_view("abc"))),
-            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(hex(sha256(std::string_view("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"))),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(hex(sha256(std::string_view("abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmn"
-                                        "hijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu"))),
-            "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1");
-  Sha256 million;
-  const std::string chunk(1000, 'a');
-  for (int i = 0; i < 1000; ++i) {
-    million.update(chunk);
-  }
-  EXPECT_EQ(hex(million.finish()), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-}
-
-TEST(MavlinkSha256, IncrementalEqualsOneShotAcrossBlockBoundaries) {
-  std::vector<std::uint8_t> data(300);
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    data[i] = static_cast<std::uint8_t>(i * 7 + 3);
-  }
-  for (const std::size_t split : {std::size_t{1}, std::size_t{55}, std::size_t{56}, std::size_t{63},
-                                  std::size_t{64}, std::size_t{65}, std::size_t{200}}) {
-    Sha256 h;
-    h.update(std::span(data).first(split));
-    h.update(std::span(data).subspan(split));
-    EXPECT_EQ(h.finish(), sha256(data)) << split;
-  }
-}
+std::string hex(std::span<const std::uint8_t> bytes) { return hash::to_hex(bytes); }
 
 TEST(MavlinkSigning, KeyFromPassphraseIsSha256AndHexIsValidated) {
   const SigningKey k = SigningKey::from_passphrase("abc");

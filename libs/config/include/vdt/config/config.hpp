@@ -63,6 +63,8 @@ class Node {
   // An angle written in degrees in the file (key ends in _deg by convention), returned in radians.
   double get_degrees(std::string_view key, double lo_deg, double hi_deg) const;
   double get_degrees(std::string_view key, double lo_deg, double hi_deg, double fallback_rad) const;
+  // A file path; a relative one is taken relative to the directory of the config file it is written in.
+  std::filesystem::path get_path(std::string_view key) const;
   // One of a fixed set of words.
   std::string get_choice(std::string_view key, const std::vector<std::string>& choices) const;
   std::string get_choice(std::string_view key, const std::vector<std::string>& choices,

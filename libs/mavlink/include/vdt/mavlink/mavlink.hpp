@@ -16,6 +16,6 @@
 #include "vdt/mavlink/px4_mode.hpp"
 #include "vdt/mavlink/sender.hpp"
 #include "vdt/mavlink/serialize.hpp"
-#include "vdt/mavlink/sha256.hpp"
+#include "vdt/hash/sha256.hpp"
 #include "vdt/mavlink/signing.hpp"
 #include "vdt/mavlink/verifier.hpp"

@@ -7,7 +7,7 @@
 // It is the source of the generated AeroDB; docs/AERODB.md explains each part and lists the assumptions.
 namespace vdt::aero::gen {
 
-// Figures marked [kp2.md] come from /work/shared/reference/kp2.md; the others are engineering assumptions
+// Figures marked [kp2.md] come from shared/reference/kp2.md; the others are engineering assumptions
 // made here because the reference does not give them (wing positions, fin size, control-surface sizes, ...).
 struct Kp2Parameters {
   // Flight condition and mass [kp2.md]; ISA sea level.

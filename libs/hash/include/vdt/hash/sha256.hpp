@@ -4,11 +4,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
-namespace vdt::mavlink {
+namespace vdt::hash {
 
-// FIPS 180-4 SHA-256, self-contained so that signing needs no crypto library. Incremental: update() any
+// FIPS 180-4 SHA-256, self-contained so that MAVLink signing and AeroDB checksums need no crypto library. Incremental: update() any
 // number of times, then finish() once. No heap use, so it can run on the per-frame hot path.
 class Sha256 {
  public:
@@ -33,4 +34,9 @@ class Sha256 {
 Sha256::Digest sha256(std::span<const std::uint8_t> bytes) noexcept;
 Sha256::Digest sha256(std::string_view text) noexcept;
 
-}  // namespace vdt::mavlink
+// Lowercase hexadecimal, two digits a byte.
+std::string to_hex(std::span<const std::uint8_t> bytes);
+std::string sha256_hex(std::span<const std::uint8_t> bytes);
+std::string sha256_hex(std::string_view text);
+
+}  // namespace vdt::hash

@@ -1,10 +1,10 @@
-#include "vdt/mavlink/sha256.hpp"
+#include "vdt/hash/sha256.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cstring>
 
-namespace vdt::mavlink {
+namespace vdt::hash {
 namespace {
 
 constexpr std::array<std::uint32_t, 64> kRound = {
@@ -125,4 +125,18 @@ Sha256::Digest sha256(std::string_view text) noexcept {
   return h.finish();
 }
 
-}  // namespace vdt::mavlink
+std::string to_hex(std::span<const std::uint8_t> bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(bytes.size() * 2);
+  for (auto b : bytes) {
+    out += kDigits[b >> 4];
+    out += kDigits[b & 0x0f];
+  }
+  return out;
+}
+
+std::string sha256_hex(std::span<const std::uint8_t> bytes) { return to_hex(sha256(bytes)); }
+std::string sha256_hex(std::string_view text) { return to_hex(sha256(text)); }
+
+}  // namespace vdt::hash

@@ -3,13 +3,13 @@
 #include <string>
 #include <vector>
 
-#include "vdt/aero/sha256.hpp"
+#include "vdt/hash/sha256.hpp"
 
-namespace vdt::aero {
+namespace vdt::hash {
 namespace {
 
 // FIPS 180-2 appendix B test vectors.
-TEST(AeroSha256, MatchesTheStandardVectors) {
+TEST(Sha256, MatchesTheStandardVectors) {
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
@@ -18,7 +18,7 @@ TEST(AeroSha256, MatchesTheStandardVectors) {
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST(AeroSha256, ChunkedUpdatesEqualOneShot) {
+TEST(Sha256, ChunkedUpdatesEqualOneShot) {
   std::vector<std::uint8_t> message(200);
   for (std::size_t i = 0; i < message.size(); ++i) message[i] = static_cast<std::uint8_t>(i * 37 + 11);
   const std::string whole = sha256_hex(message);
@@ -31,9 +31,9 @@ TEST(AeroSha256, ChunkedUpdatesEqualOneShot) {
   }
 }
 
-TEST(AeroSha256, OneBitChangesTheDigest) {
+TEST(Sha256, OneBitChangesTheDigest) {
   EXPECT_NE(sha256_hex("0.3546"), sha256_hex("0.3547"));
 }
 
 }  // namespace
-}  // namespace vdt::aero
+}  // namespace vdt::hash

@@ -22,6 +22,11 @@ bool WriterBase::dispose_raw(void* sample) {
   return writer_->dispose(sample, dds::HANDLE_NIL) == ReturnCode_t::RETCODE_OK;
 }
 
+bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  const eprosima::fastrtps::Duration_t max_wait(static_cast<double>(timeout.count()) / 1000.0);
+  return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+}
+
 bool WriterBase::wait_for_readers(size_t n, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (matched_readers() < n) {

@@ -51,6 +51,7 @@ HealthPublisher::~HealthPublisher() {
   sample_.state(msg::SERVICE_STATE_STOPPING);
   publish_locked();
   writer_.dispose(sample_);
+  writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
 }
 
 void HealthPublisher::set(msg::ServiceState state, const std::string& detail) {

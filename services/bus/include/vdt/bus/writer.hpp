@@ -23,6 +23,9 @@ class WriterBase {
   // Waits until at least n readers have matched; false on timeout.
   bool wait_for_readers(size_t n, std::chrono::milliseconds timeout) const;
   uint64_t failed_writes() const { return failed_.load(); }
+  // Blocks until every matched reliable reader acknowledged what was written, or the timeout; false on timeout.
+  // A process about to exit calls it so that its last samples (a disposal) are not lost with its participant.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   const std::string& topic_name() const { return topic_name_; }
 
  protected:

@@ -31,8 +31,8 @@ file(MAKE_DIRECTORY ${gen_dir})
 set(gen_sources "")
 foreach(idl IN LISTS idl_paths)
   get_filename_component(stem ${idl} NAME_WE)
-  # -t: no type information in the descriptors, like the Fast DDS side (docs/ARCHITECTURE.md): the two vendors'
-  # XTypes versions do not agree, and matching is by type name and XCDR1 layout.
+  # -t: no type information in the descriptors, like the Fast DDS side (docs/ARCHITECTURE.md), so that both
+  # vendors match by type name and the @final XCDR1 layout alone, whatever the other's XTypes version makes of it.
   add_custom_command(
     OUTPUT ${gen_dir}/${stem}.c ${gen_dir}/${stem}.h
     COMMAND ${VDT_IDLC_EXECUTABLE} -t -I ${PROJECT_SOURCE_DIR}/idl -o ${gen_dir} ${idl}

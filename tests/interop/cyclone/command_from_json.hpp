@@ -1,5 +1,5 @@
-// An OperatorCommand for the Cyclone writer, read from the JSON the observer prints (IDL field names, enums as
-// wire values). Strict: every field must be present, with the right JSON type, within its bounds.
+// An OperatorCommand for the Cyclone writer, read from the JSON the observer prints (IDL field names, enums
+// as wire values). Strict: every field must be present, with the right JSON type, within its bounds.
 #pragma once
 
 #include <vdt_cyclone/operator_command.h>

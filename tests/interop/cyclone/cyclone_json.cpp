@@ -1,5 +1,5 @@
-// Written out field by field from the generated C structs: this is the other vendor's reading of the wire, kept
-// apart from our reflection (reflect.hpp), so that the interop test compares two independent decodings.
+// Written out field by field from the generated C structs: this is the other vendor's reading of the wire,
+// kept apart from our reflection (reflect.hpp), so that the interop test compares two independent decodings.
 #include <vdt_cyclone/aerodb.h>
 #include <vdt_cyclone/common.h>
 #include <vdt_cyclone/control_setpoint.h>
@@ -26,13 +26,11 @@ Json to_j(const char (&s)[N]) {
   return std::string(s, strnlen(s, N));
 }
 template <class E>
-  requires std::is_enum_v<E>
-Json to_j(E e) {
+requires std::is_enum_v<E> Json to_j(E e) {
   return static_cast<int64_t>(e);
 }
 template <class T>
-  requires std::is_arithmetic_v<T>
-Json to_j(T v) {
+requires std::is_arithmetic_v<T> Json to_j(T v) {
   return v;
 }
 template <class E, size_t N>
@@ -43,14 +41,21 @@ Json to_j(const E (&a)[N]) {
 }
 Json to_j(const dds_sequence_vdt_msg_Vector3& s);
 
-#define VDT_F(field) {#field, to_j(s.field)}
+#define VDT_F(field) \
+  { #field, to_j(s.field) }
 
-Json to_j(const vdt_msg_Vector3& s) { return Json{VDT_F(x), VDT_F(y), VDT_F(z)}; }
-Json to_j(const vdt_msg_Quaternion& s) { return Json{VDT_F(w), VDT_F(x), VDT_F(y), VDT_F(z)}; }
-Json to_j(const vdt_msg_GeoOrigin& s) { return Json{VDT_F(latitude_rad), VDT_F(longitude_rad), VDT_F(altitude_amsl_m)}; }
+Json to_j(const vdt_msg_Vector3& s) {
+  return Json{VDT_F(x), VDT_F(y), VDT_F(z)};
+}
+Json to_j(const vdt_msg_Quaternion& s) {
+  return Json{VDT_F(w), VDT_F(x), VDT_F(y), VDT_F(z)};
+}
+Json to_j(const vdt_msg_GeoOrigin& s) {
+  return Json{VDT_F(latitude_rad), VDT_F(longitude_rad), VDT_F(altitude_amsl_m)};
+}
 Json to_j(const vdt_msg_ActuatorOutputs& s) {
-  return Json{VDT_F(rotor_throttle), VDT_F(front_tilt_cmd_rad), VDT_F(aileron_rad), VDT_F(ruddervator_left_rad),
-              VDT_F(ruddervator_right_rad)};
+  return Json{VDT_F(rotor_throttle), VDT_F(front_tilt_cmd_rad), VDT_F(aileron_rad),
+              VDT_F(ruddervator_left_rad), VDT_F(ruddervator_right_rad)};
 }
 Json to_j(const vdt_msg_BatteryState& s) {
   return Json{VDT_F(voltage_v), VDT_F(current_a), VDT_F(state_of_charge), VDT_F(consumed_ah)};
@@ -62,33 +67,52 @@ Json to_j(const dds_sequence_vdt_msg_Vector3& s) {
 }
 
 Json to_j(const vdt_msg_VehicleState& s) {
-  return Json{VDT_F(vehicle_id),         VDT_F(source),           VDT_F(sequence_number),
-              VDT_F(stamp_ns),           VDT_F(sim_time_s),       VDT_F(origin),
-              VDT_F(position_ned_m),     VDT_F(velocity_ned_mps), VDT_F(acceleration_ned_mps2),
-              VDT_F(attitude),           VDT_F(body_rates_radps), VDT_F(airspeed_mps),
-              VDT_F(alpha_rad),          VDT_F(beta_rad),         VDT_F(front_tilt_rad),
-              VDT_F(flight_mode),        VDT_F(vtol_phase),       VDT_F(landed_state),
-              VDT_F(armed),              VDT_F(actuators),        VDT_F(force_body_n),
-              VDT_F(moment_body_nm),     VDT_F(battery),          VDT_F(aerodb_version)};
+  return Json{VDT_F(vehicle_id),     VDT_F(source),           VDT_F(sequence_number),
+              VDT_F(stamp_ns),       VDT_F(sim_time_s),       VDT_F(origin),
+              VDT_F(position_ned_m), VDT_F(velocity_ned_mps), VDT_F(acceleration_ned_mps2),
+              VDT_F(attitude),       VDT_F(body_rates_radps), VDT_F(airspeed_mps),
+              VDT_F(alpha_rad),      VDT_F(beta_rad),         VDT_F(front_tilt_rad),
+              VDT_F(flight_mode),    VDT_F(vtol_phase),       VDT_F(landed_state),
+              VDT_F(armed),          VDT_F(actuators),        VDT_F(force_body_n),
+              VDT_F(moment_body_nm), VDT_F(battery),          VDT_F(aerodb_version)};
 }
 Json to_j(const vdt_msg_OperatorCommand& s) {
-  return Json{VDT_F(vehicle_id),     VDT_F(sequence_number), VDT_F(stamp_ns),       VDT_F(operator_id),
-              VDT_F(kind),           VDT_F(velocity_ned_mps), VDT_F(yaw_mode),      VDT_F(yaw_rad),
-              VDT_F(yaw_rate_radps), VDT_F(position_ned_m),  VDT_F(waypoints_ned_m), VDT_F(speed_mps),
+  return Json{VDT_F(vehicle_id),
+              VDT_F(sequence_number),
+              VDT_F(stamp_ns),
+              VDT_F(operator_id),
+              VDT_F(kind),
+              VDT_F(velocity_ned_mps),
+              VDT_F(yaw_mode),
+              VDT_F(yaw_rad),
+              VDT_F(yaw_rate_radps),
+              VDT_F(position_ned_m),
+              VDT_F(waypoints_ned_m),
+              VDT_F(speed_mps),
               VDT_F(takeoff_altitude_m)};
 }
 Json to_j(const vdt_msg_ControlSetpoint& s) {
-  return Json{VDT_F(vehicle_id),       VDT_F(sequence_number),  VDT_F(stamp_ns),
-              VDT_F(twin_stamp_ns),    VDT_F(coordinate_frame), VDT_F(type_mask),
-              VDT_F(position_ned_m),   VDT_F(velocity_ned_mps), VDT_F(acceleration_ned_mps2),
-              VDT_F(yaw_rad),          VDT_F(yaw_rate_radps),   VDT_F(clamped)};
+  return Json{VDT_F(vehicle_id),     VDT_F(sequence_number),  VDT_F(stamp_ns),
+              VDT_F(twin_stamp_ns),  VDT_F(coordinate_frame), VDT_F(type_mask),
+              VDT_F(position_ned_m), VDT_F(velocity_ned_mps), VDT_F(acceleration_ned_mps2),
+              VDT_F(yaw_rad),        VDT_F(yaw_rate_radps),   VDT_F(clamped)};
 }
 Json to_j(const vdt_msg_LinkStatus& s) {
-  return Json{VDT_F(vehicle_id),           VDT_F(stamp_ns),              VDT_F(endpoint),
-              VDT_F(link_up),              VDT_F(engagement),            VDT_F(aircraft_custom_mode),
-              VDT_F(aircraft_armed),       VDT_F(setpoint_rate_hz),      VDT_F(setpoints_sent),
-              VDT_F(setpoints_withheld),   VDT_F(telemetry_loss_ratio),  VDT_F(round_trip_time_s),
-              VDT_F(twin_state_age_s),     VDT_F(sync_position_error_m), VDT_F(sync_velocity_error_mps),
+  return Json{VDT_F(vehicle_id),
+              VDT_F(stamp_ns),
+              VDT_F(endpoint),
+              VDT_F(link_up),
+              VDT_F(engagement),
+              VDT_F(aircraft_custom_mode),
+              VDT_F(aircraft_armed),
+              VDT_F(setpoint_rate_hz),
+              VDT_F(setpoints_sent),
+              VDT_F(setpoints_withheld),
+              VDT_F(telemetry_loss_ratio),
+              VDT_F(round_trip_time_s),
+              VDT_F(twin_state_age_s),
+              VDT_F(sync_position_error_m),
+              VDT_F(sync_velocity_error_mps),
               VDT_F(mavlink_errors)};
 }
 Json to_j(const vdt_msg_ServiceHealth& s) {
@@ -104,9 +128,9 @@ Json to_j(const vdt_msg_AeroDbAnnouncement& s) {
               VDT_F(size_bytes), VDT_F(provenance), VDT_F(stamp_ns),       VDT_F(active)};
 }
 Json to_j(const vdt_msg_TrainingProgress& s) {
-  return Json{VDT_F(job_id),         VDT_F(stamp_ns),       VDT_F(stage),           VDT_F(coefficient),
-              VDT_F(iteration),      VDT_F(max_iterations), VDT_F(log_likelihood),  VDT_F(validation_rmse),
-              VDT_F(fraction_done),  VDT_F(detail)};
+  return Json{VDT_F(job_id),        VDT_F(stamp_ns),       VDT_F(stage),          VDT_F(coefficient),
+              VDT_F(iteration),     VDT_F(max_iterations), VDT_F(log_likelihood), VDT_F(validation_rmse),
+              VDT_F(fraction_done), VDT_F(detail)};
 }
 
 #undef VDT_F
@@ -137,7 +161,8 @@ const TypeEntry& find_type(std::string_view name) {
     if (t.name == name) return t;
     known += (known.empty() ? "" : ", ") + std::string(t.name);
   }
-  throw ObserverError("--type '" + std::string(name) + "': not a message type of idl/ (known: " + known + ")");
+  throw ObserverError("--type '" + std::string(name) + "': not a message type of idl/ (known: " + known +
+                      ")");
 }
 
 }  // namespace vdt::cyclone

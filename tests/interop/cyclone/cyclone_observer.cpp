@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "command_from_json.hpp"
@@ -58,13 +59,24 @@ using QosPtr = std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)>;
 QosPtr make_qos(const ObserverOptions& o) {
   QosPtr qos(dds_create_qos(), &dds_delete_qos);
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(qos.get(), o.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(qos.get(),
+                      o.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, o.depth);
   return qos;
 }
 
+// Where the configuration came from: the CYCLONEDDS_URI environment variable, or the built-in loopback.xml.
+const char* configuration_source() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri && *uri ? "CYCLONEDDS_URI" : "built-in";
+}
+
 Json header(const char* event, const ObserverOptions& o, const TypeEntry& type) {
-  return Json{{"event", event}, {"domain", o.domain}, {"topic", o.topic}, {"type", type.descriptor->m_typename}};
+  return Json{{"event", event},
+              {"domain", o.domain},
+              {"topic", o.topic},
+              {"type", type.descriptor->m_typename},
+              {"config", configuration_source()}};
 }
 
 int observe(const ObserverOptions& o, const TypeEntry& type, dds_entity_t participant, dds_entity_t topic) {
@@ -98,11 +110,14 @@ int observe(const ObserverOptions& o, const TypeEntry& type, dds_entity_t partic
       if (n == 0) break;
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          emit(Json{{"event", "sample"}, {"topic", o.topic}, {"data", type.to_json(samples[static_cast<size_t>(i)])}});
+          emit(Json{{"event", "sample"},
+                    {"topic", o.topic},
+                    {"data", type.to_json(samples[static_cast<size_t>(i)])}});
           ++taken;
         } else {
-          emit(Json{{"event", "instance"},
-                    {"state", infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no_writers"}});
+          emit(Json{
+              {"event", "instance"},
+              {"state", infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no_writers"}});
         }
       }
       check(dds_return_loan(reader.get(), samples.data(), n), "returning the loan");
@@ -176,10 +191,10 @@ int publish(const ObserverOptions& o, const TypeEntry& type, dds_entity_t partic
 int run(const ObserverOptions& o) {
   const TypeEntry& type = find_type(o.type);
   std::optional<Entity> domain;
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (!uri || !*uri)
-    domain.emplace(dds_create_domain(o.domain, kLoopbackConfig),
-                   "Cyclone domain " + std::to_string(o.domain) + " with the built-in loopback configuration");
+  if (std::string_view(configuration_source()) == "built-in")
+    domain.emplace(
+        dds_create_domain(o.domain, kLoopbackConfig),
+        "Cyclone domain " + std::to_string(o.domain) + " with the built-in loopback configuration");
   Entity participant(dds_create_participant(o.domain, nullptr, nullptr),
                      "a participant on domain " + std::to_string(o.domain));
   Entity topic(dds_create_topic(participant.get(), type.descriptor, o.topic.c_str(), nullptr, nullptr),

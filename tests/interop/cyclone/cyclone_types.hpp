@@ -1,5 +1,6 @@
 // The message types of idl/ as Cyclone DDS sees them: the idlc-generated C structs and topic descriptors, and
-// a JSON view of each sample with the IDL field names (enums as their wire values, nested structs as objects).
+// a JSON view of each sample with the IDL field names (enums as their wire values, nested structs as
+// objects).
 #pragma once
 
 #include <dds/dds.h>

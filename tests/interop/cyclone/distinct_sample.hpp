@@ -1,7 +1,8 @@
-// A sample of any message type whose every field holds a value of its own, far from the default: integers near
-// the ends of their range, doubles with a full binary fraction, enums off their first enumerator, strings full
-// to their bound with quotes and backslashes, several sequence elements. Two seeds give two different samples
-// (and different keys). A decoder that drops, swaps, truncates or narrows a field shows up as a difference.
+// A sample of any message type whose every field holds a value of its own, far from the default: integers
+// near the ends of their range, doubles with a full binary fraction, enums off their first enumerator,
+// strings full to their bound with quotes and backslashes, several sequence elements. Two seeds give two
+// different samples (and different keys). A decoder that drops, swaps, truncates or narrows a field shows up
+// as a difference.
 #pragma once
 
 #include <cstddef>
@@ -52,7 +53,8 @@ class DistinctFiller {
  private:
   std::string text(std::string_view field, size_t capacity) const {
     std::string s = std::string(field) + "#" + std::to_string(seed_) + " \"q\\ ";
-    for (size_t i = 0; s.size() < capacity; ++i) s.push_back(static_cast<char>('a' + (i + static_cast<size_t>(leaf_)) % 26));
+    for (size_t i = 0; s.size() < capacity; ++i)
+      s.push_back(static_cast<char>('a' + (i + static_cast<size_t>(leaf_)) % 26));
     s.resize(capacity);
     return s;
   }
@@ -67,7 +69,8 @@ template <class T>
 T distinct_sample(int seed) {
   T sample;
   detail::DistinctFiller filler(seed);
-  msg::reflect::StructInfo<T>::visit(sample, [&filler](std::string_view n, auto& field) { filler.fill(n, field); });
+  msg::reflect::StructInfo<T>::visit(sample,
+                                     [&filler](std::string_view n, auto& field) { filler.fill(n, field); });
   return sample;
 }
 

@@ -22,10 +22,13 @@ long long parse_integer(const std::string& option, const std::string& text, long
 }  // namespace
 
 std::string usage() {
-  return "usage: cyclone_observer --topic NAME --type TYPE [--domain N] [--durability volatile|transient_local]\n"
+  return "usage: cyclone_observer --topic NAME --type TYPE [--domain N] [--durability "
+         "volatile|transient_local]\n"
          "                        [--depth N] [--count N] [--timeout S] [--publish JSON [--wait-signal]]\n"
-         "Observes (or, with --publish, writes one sample on) a topic of the AAM-VDT bus through Cyclone DDS.\n"
-         "Prints one JSON line per event: ready, subscription_matched / publication_matched, sample, written, done.\n"
+         "Observes (or, with --publish, writes one sample on) a topic of the AAM-VDT bus through Cyclone "
+         "DDS.\n"
+         "Prints one JSON line per event: ready, subscription_matched / publication_matched, sample, "
+         "written, done.\n"
          "Joins on 127.0.0.1 only unless CYCLONEDDS_URI names another configuration.\n";
 }
 

@@ -10,15 +10,15 @@
 namespace vdt::cyclone {
 
 struct ObserverOptions {
-  int domain = 0;                      // --domain, else VDT_DOMAIN_ID, else 0
-  std::string topic;                   // --topic (required), e.g. vdt/twin/vehicle_state
-  std::string type;                    // --type (required), e.g. VehicleState or vdt::msg::VehicleState
-  bool transient_local = false;        // --durability volatile|transient_local
-  int32_t depth = 1;                   // --depth: KEEP_LAST depth
-  uint32_t count = 1;                  // --count: samples to take before exiting; 0 = until the timeout
+  int domain = 0;                            // --domain, else VDT_DOMAIN_ID, else 0
+  std::string topic;                         // --topic (required), e.g. vdt/twin/vehicle_state
+  std::string type;                          // --type (required), e.g. VehicleState or vdt::msg::VehicleState
+  bool transient_local = false;              // --durability volatile|transient_local
+  int32_t depth = 1;                         // --depth: KEEP_LAST depth
+  uint32_t count = 1;                        // --count: samples to take before exiting; 0 = until the timeout
   std::chrono::milliseconds timeout{30000};  // --timeout seconds
-  std::optional<std::string> publish;  // --publish JSON: write this one sample instead of observing
-  bool wait_signal = false;            // --wait-signal: after matching, write only once SIGUSR1 arrives
+  std::optional<std::string> publish;        // --publish JSON: write this one sample instead of observing
+  bool wait_signal = false;                  // --wait-signal: after matching, write only once SIGUSR1 arrives
 };
 
 // Parses argv (without the program name); throws ObserverError naming the bad option and value.

@@ -1,5 +1,6 @@
-// Our own reading of a sample as the JSON cyclone_observer prints: IDL field names, nested structs as objects,
-// enums as their wire values (vdt::msg::to_json writes enumerator names, which the C side does not know).
+// Our own reading of a sample as the JSON cyclone_observer prints: IDL field names, nested structs as
+// objects, enums as their wire values (vdt::msg::to_json writes enumerator names, which the C side does not
+// know).
 #pragma once
 
 #include <nlohmann/json.hpp>

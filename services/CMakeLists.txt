@@ -2,4 +2,5 @@
 add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(vdt)
+add_subdirectory(recorder)
 add_subdirectory(aerodb-service)

@@ -149,6 +149,10 @@ TEST_F(RuntimeProcesses, SigtermStopsCleanlyAndDisposesHealth) {
   HealthWatch watch(*observer_);
   auto probe = start_probe();
   ASSERT_TRUE(eventually([&] { return watch.find_pid(probe->pid()).has_value(); }, 15s));
+  // A stray SIGUSR1 (the runtime uses it internally) must neither kill the service nor disable SIGTERM.
+  probe->signal(SIGUSR1);
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(probe->running());
   probe->signal(SIGTERM);
   auto rc = probe->wait(10s);
   ASSERT_TRUE(rc.has_value()) << "the service did not stop on SIGTERM";

@@ -12,7 +12,7 @@ sigset_t stop_signals() {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGUSR1);  // used internally to wake the waiter at destruction
+  sigaddset(&set, SIGUSR1);  // used internally to wake the waiter at destruction; ignored otherwise
   return set;
 }
 }  // namespace
@@ -26,7 +26,10 @@ StopSignal::StopSignal() {
     for (;;) {
       int sig = 0;
       if (sigwait(&wait_set, &sig) != 0) continue;
-      if (sig == SIGUSR1) return;
+      if (sig == SIGUSR1) {
+        if (closing_.load()) return;
+        continue;  // someone else's SIGUSR1: ignore it rather than lose Ctrl-C handling
+      }
       {
         std::lock_guard lock(mutex_);
         signal_ = sig;
@@ -37,6 +40,7 @@ StopSignal::StopSignal() {
 }
 
 StopSignal::~StopSignal() {
+  closing_.store(true);
   pthread_kill(waiter_.native_handle(), SIGUSR1);
   waiter_.join();
 }

@@ -22,5 +22,9 @@ void register_echo(CLI::App& root, Shared& shared);
 void register_rate(CLI::App& root, Shared& shared);
 void register_health(CLI::App& root, Shared& shared);
 void register_pub(CLI::App& root, Shared& shared);
+void register_recover(CLI::App& root, Shared& shared);
+void register_replay(CLI::App& root, Shared& shared);
+void register_export(CLI::App& root, Shared& shared);
+void register_report(CLI::App& root, Shared& shared);
 
 }  // namespace vdt::cli

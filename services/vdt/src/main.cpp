@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   vdt::cli::register_rate(cli, shared);
   vdt::cli::register_health(cli, shared);
   vdt::cli::register_pub(cli, shared);
+  vdt::cli::register_recover(cli, shared);
+  vdt::cli::register_replay(cli, shared);
+  vdt::cli::register_export(cli, shared);
+  vdt::cli::register_report(cli, shared);
   return vdt::app::run_guarded("vdt", [&]() -> int {
     try {
       cli.parse(argc, argv);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <stop_token>
@@ -32,6 +33,7 @@ class StopSignal {
   std::mutex mutex_;
   std::condition_variable cv_;
   int signal_ = 0;
+  std::atomic<bool> closing_{false};  // SIGUSR1 ends the waiter only when we send it ourselves
   std::jthread waiter_;
 };
 

@@ -11,7 +11,8 @@ set(VDT_IDL_FILES
     service_health.idl
     aerodb.idl
     training_progress.idl
-    event.idl)
+    event.idl
+    engagement_command.idl)
 
 set(gen_root ${CMAKE_BINARY_DIR}/generated)
 set(gen_dir ${gen_root}/vdt/msg)

@@ -25,6 +25,8 @@ struct Run {
   double wall_s = 0.0;
   double rtf = 0.0;  // simulated seconds per wall second, per vehicle
   long rhs = 0;
+  long steps = 0;  // CVODE internal steps (first vehicle; 0 for RK4)
+  int order = 0;   // CVODE's last method order
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
 };
 
@@ -52,6 +54,10 @@ Run fly(const vehicle::Kp2Model& model, const trim::TrimResult& trim, const vehi
   r.rtf = kSimTime * vehicles / r.wall_s;
   for (auto& sim : fleet) r.rhs += sim->rhs_evaluations();
   r.final_position = fleet.front()->state().head<3>();
+  if (const auto st = fleet.front()->cvode_stats()) {
+    r.steps = st->steps;
+    r.order = st->last_order;
+  }
   return r;
 }
 
@@ -110,9 +116,31 @@ void scenario(const char* label, const vehicle::Kp2Model& model, const trim::Tri
       cv100.rtf, cv100.rtf / 100.0, rk100.rtf, cv100.rtf / rk100.rtf);
 }
 
+// `bench_vehicle --single <hover|cruise> <cvode|rk4>` flies one 60 s run and nothing else, for
+// `valgrind --tool=callgrind --toggle-collect='vdt::vehicle::Simulator::step*'`: instruction counts are
+// repeatable on a shared machine where wall-clock time is not.
+int single(const vehicle::Kp2Model& model, const trim::TrimResult& h, const trim::TrimResult& c,
+           const std::string& which, const std::string& integrator) {
+  if ((which != "hover" && which != "cruise") || (integrator != "cvode" && integrator != "rk4")) {
+    std::fprintf(stderr, "bench_vehicle: --single needs <hover|cruise> <cvode|rk4>, got '%s' '%s'\n",
+                 which.c_str(), integrator.c_str());
+    return 2;
+  }
+  const bool cvode = integrator == "cvode";
+  const Run r =
+      fly(model, which == "hover" ? h : c,
+          options(cvode ? vehicle::IntegratorKind::kCvode : vehicle::IntegratorKind::kRk4, 0.005), 1);
+  std::printf(
+      "%s %s: %ld RHS evaluations, %ld steps (last order %d) in %.0f s simulated, RTF %.0f, final position "
+      "%.9f %.9f %.9f\n",
+      which.c_str(), integrator.c_str(), r.rhs, r.steps, r.order, kSimTime, r.rtf, r.final_position.x(),
+      r.final_position.y(), r.final_position.z());
+  return 0;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   const auto db = vehicle::load_default_kp2_aerodb();
   const vehicle::Kp2Model model(vehicle::Kp2Parameters{}, db);
   trim::TrimRequest hover;
@@ -127,6 +155,11 @@ int main() {
   if (!h.ok() || !c.ok()) {
     std::fprintf(stderr, "bench_vehicle: trim failed: %s / %s\n", h.reason.c_str(), c.reason.c_str());
     return 1;
+  }
+  if (argc == 4 && std::string(argv[1]) == "--single") return single(model, h, c, argv[2], argv[3]);
+  if (argc != 1) {
+    std::fprintf(stderr, "usage: bench_vehicle [--single <hover|cruise> <cvode|rk4>]\n");
+    return 2;
   }
   std::printf(
       "KP-2 full model, open loop from trim, 60 s simulated, best of 3 (wall clock, this machine, now)\n");

@@ -7,6 +7,7 @@ vdt_add_library(vdt_dynamics
     src/rigid_body.cpp
     src/printed_equations.cpp
     src/cvode_integrator.cpp
+    src/fast_serial_ops.cpp
     src/rk4_integrator.cpp
     src/atmosphere.cpp
     src/gust.cpp

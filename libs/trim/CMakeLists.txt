@@ -3,7 +3,9 @@ vdt_add_library(vdt_trim
   SOURCES
     src/trim_problem.cpp
     src/ipopt_adapter.cpp
+    src/polish.cpp
     src/trim.cpp
+    src/tilt_schedule.cpp
   DEPS vdt::vehicle Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::IPOPT)
 

@@ -19,3 +19,17 @@ vdt_add_test(test_recorder SOURCES test_recorder.cpp
   DEPS vdt::recorder vdt::test_support PkgConfig::SQLITE3 ${OpenCV_LIBS} LABELS "integration;interop" TIMEOUT 600)
 target_include_directories(test_recorder SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(test_recorder recorder vdt)
+
+# mavlink-router as a real process with fake UDP peers on 127.0.0.1 (no DDS; ports chosen by the kernel).
+vdt_add_test(test_mavlink_router_process SOURCES test_mavlink_router.cpp
+  DEPS vdt::mavlink_router vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 120)
+add_dependencies(test_mavlink_router_process mavlink-router)
+
+# vehicle-sim as a real process (MAVLink over UDP only, no DDS) driven by a test-side MAVLink client.
+vdt_add_test(test_vehicle_sim SOURCES test_vehicle_sim.cpp
+  DEPS vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 120)
+add_dependencies(test_vehicle_sim vehicle-sim kp2_aerodb)
+
+vdt_add_test(test_flight_dynamics SOURCES test_flight_dynamics.cpp
+  DEPS vdt::bus vdt::test_support LABELS integration TIMEOUT 180)
+add_dependencies(test_flight_dynamics flight-dynamics kp2_aerodb)

@@ -67,13 +67,13 @@ TEST(RecorderGlob, MatchesStarsSetsAndRejectsBadPatterns) {
 
 TEST(RecorderConfig, ReadsEveryKeyAndRejectsBadValuesWithFileKeyAndReason) {
   const auto c = parse(
-      "recorder:\n  output_dir: /tmp/x\n  file_name: flight_{date}_{domain}\n  include: "
+      "recorder:\n  output_dir: /data/flights\n  file_name: flight_{date}_{domain}\n  include: "
       "['vdt/*/vehicle_state']\n"
       "  exclude: ['vdt/physical/*']\n  compression: lz4\n  compression_level: 3\n  chunk_size_bytes: 65536\n"
       "  chunk_duration_s: 0.5\n  split:\n    max_bytes: 1000000\n    max_duration_s: 60\n  queue_capacity: "
       "1000\n"
       "  sync: fdatasync\n");
-  EXPECT_EQ(c.output_dir, "/tmp/x");
+  EXPECT_EQ(c.output_dir, "/data/flights");
   EXPECT_EQ(c.compression, vdt::mcap::Compression::kLz4);
   EXPECT_EQ(c.compression_level, 3);
   EXPECT_EQ(c.chunk_size_bytes, 65536u);

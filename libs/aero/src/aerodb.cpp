@@ -148,7 +148,7 @@ Coefficients AeroDb::evaluate(const AeroQuery& query) const noexcept {
   std::array<AxisLocation, kMaxDistinctAxes> located;  // only the first distinct_axes_.size() are used
   for (std::size_t a = 0; a < distinct_axes_.size(); ++a) {
     const auto& axis = distinct_axes_[a];
-    located[a] = locate(tables_[axis.table].axis(axis.axis).breakpoints, query_value(query, axis.variable));
+    located[a] = locate(tables_[axis.table].axes()[axis.axis].breakpoints, query_value(query, axis.variable));
     if (located[a].clamped) flags.set_clamped(axis.variable);
     if (located[a].non_finite) flags.set_non_finite();
   }
@@ -160,11 +160,14 @@ Coefficients AeroDb::evaluate(const AeroQuery& query) const noexcept {
   std::array<AxisLocation, kMaxTableRank> locations;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& entry = entries_[i];
+    const double factor = term_factor(query, entry.id.term);
+    // A rate term at zero rate (hover, straight flight) adds exactly zero: the data are finite.
+    if (factor == 0.0) continue;
     const Table& table = tables_[i];
     const std::size_t rank = table.rank();
     for (std::size_t d = 0; d < rank; ++d) locations[d] = located[entry.axis_ids[d]];
     const double value = table.evaluate_located(std::span(locations.data(), rank));
-    sum[static_cast<std::size_t>(entry.id.coefficient)] += value * term_factor(query, entry.id.term);
+    sum[static_cast<std::size_t>(entry.id.coefficient)] += value * factor;
   }
   Coefficients out;
   for (int c = 0; c < kCoefficientCount; ++c)

@@ -37,11 +37,33 @@ Eigen::Matrix3d wind_to_body(double alpha, double beta) noexcept {
   return r;
 }
 
+Eigen::Matrix3d wind_to_body(const Eigen::Vector3d& v) noexcept {
+  const double speed = v.norm();
+  if (!(speed > 0.0)) return Eigen::Matrix3d::Identity();
+  const double in_plane = std::sqrt(v.x() * v.x() + v.z() * v.z());
+  double ca = 1.0, sa = 0.0;
+  if (in_plane > 0.0) {
+    ca = v.x() / in_plane;
+    sa = v.z() / in_plane;
+  }
+  const double cb = in_plane / speed, sb = std::clamp(v.y() / speed, -1.0, 1.0);
+  Eigen::Matrix3d r;
+  r << ca * cb, -ca * sb, -sa,  //
+      sb, cb, 0.0,              //
+      sa * cb, -sa * sb, ca;
+  return r;
+}
+
 BodyLoads body_loads(const Coefficients& c, double alpha, double beta, double qbar,
+                     const ReferenceGeometry& ref) noexcept {
+  return body_loads(c, wind_to_body(alpha, beta), qbar, ref);
+}
+
+BodyLoads body_loads(const Coefficients& c, const Eigen::Matrix3d& r_wb, double qbar,
                      const ReferenceGeometry& ref) noexcept {
   BodyLoads out;
   const double qs = qbar * ref.area_m2;
-  out.force_N = qs * (wind_to_body(alpha, beta) * Eigen::Vector3d(-c.CD, c.CY, -c.CL));
+  out.force_N = qs * (r_wb * Eigen::Vector3d(-c.CD, c.CY, -c.CL));
   out.moment_Nm = qs * Eigen::Vector3d(ref.span_m * c.Cl, ref.chord_m * c.Cm, ref.span_m * c.Cn);
   out.reference_point_m = ref.moment_reference_point_m;
   return out;

@@ -7,15 +7,19 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
 #include <type_traits>
 
+#include "fast_serial_ops.hpp"
 #include "vdt/dynamics/errors.hpp"
 
 namespace vdt::dynamics {
 namespace {
+
+constexpr double kFarStopTime = 1e9;  // s beyond the target: "no stop time"
 
 struct ContextDeleter {
   void operator()(SUNContext c) const { SUNContext_Free(&c); }
@@ -110,6 +114,8 @@ CvodeIntegrator::CvodeIntegrator(Derivative f, double t0, const Eigen::VectorXd&
   // Fused vector operations cut the number of N_Vector calls per step; for a 13-state body the
   // per-call overhead, not the arithmetic, dominates CVODE's cost.
   check(N_VEnableFusedOps_Serial(s_->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  // Before anything clones y: every vector CVODE and the nonlinear solver make inherits the table.
+  detail::install_fast_serial_ops(s_->y.get());
   copy_into(s_->y.get(), x0);
 
   const bool adams = options_.method == CvodeMethod::kAdamsFixedPoint;
@@ -168,9 +174,16 @@ void CvodeIntegrator::advance_to(double t) {
           "must be finite and >= the current time");
   if (t == t_) return;
   void* mem = s_->cvode.get();
-  if (options_.stop_at_target) check(CVodeSetStopTime(mem, t), "CVodeSetStopTime");
+  // SUNDIALS 6.4 has no CVodeClearStopTime and a stop time it has not yet returned at stays armed; without
+  // stop times a far one replaces any earlier one, so CVODE never halts short of t.
+  check(CVodeSetStopTime(mem, options_.stop_at_target ? t : t + kFarStopTime), "CVodeSetStopTime");
   double reached = t_;
-  check(CVode(mem, t, s_->y.get(), &reached, CV_NORMAL), "CVode");
+  int flag = CV_SUCCESS;
+  do {
+    // A CV_TSTOP_RETURN short of t (a stop time left from an earlier call) just means: go on.
+    flag = CVode(mem, t, s_->y.get(), &reached, CV_NORMAL);
+    check(flag, "CVode");
+  } while (flag == CV_TSTOP_RETURN && reached < t - 1e-12 * std::max(1.0, std::fabs(t)));
   // CVODE returns at t up to rounding; snap so callers can compare times exactly.
   t_ = t;
 }
@@ -182,6 +195,20 @@ void CvodeIntegrator::set_max_step(double max_step) {
   options_.max_step = max_step;
   // CVODE only applies the limit when it next changes the step size, and it ignores small changes;
   // restarting from the current output makes the new limit hold from now on.
+  restart(t_);
+}
+
+void CvodeIntegrator::set_stop_at_target(bool stop) {
+  options_.stop_at_target = stop;
+}
+
+bool CvodeIntegrator::solver_ahead() const {
+  double tcur = t_;
+  if (CVodeGetCurrentTime(s_->cvode.get(), &tcur) != CV_SUCCESS) return false;
+  return tcur > t_;
+}
+
+void CvodeIntegrator::restart_at_current_time() {
   restart(t_);
 }
 

@@ -88,8 +88,12 @@ double GroundContact::friction_limit(double normal, double sliding_speed) const 
 
 ContactLoads GroundContact::loads(std::span<const double> x) const {
   require_state(x.size());
+  return loads(x, body_to_ned(&x[rb::kQuaternion]));
+}
+
+ContactLoads GroundContact::loads(std::span<const double> x, const Eigen::Matrix3d& r) const {
+  require_state(x.size());
   ContactLoads out;
-  const Eigen::Matrix3d r = body_to_ned(&x[rb::kQuaternion]);
   for (std::size_t i = 0; i < options_.points_body.size(); ++i) {
     const PointKinematics k = point(x, r, i);
     const double normal = normal_force(k);

@@ -49,11 +49,17 @@ RigidBody::RigidBody(MassProperties mass, RigidBodyOptions options)
 void RigidBody::derivative(std::span<const double> x, const Eigen::Vector3d& force_body,
                            const Eigen::Vector3d& moment_body, std::span<double> xdot) const {
   require_size(x.size(), "state size");
+  derivative(x, force_body, moment_body, xdot, body_to_ned(&x[rb::kQuaternion]));
+}
+
+void RigidBody::derivative(std::span<const double> x, const Eigen::Vector3d& force_body,
+                           const Eigen::Vector3d& moment_body, std::span<double> xdot,
+                           const Eigen::Matrix3d& r) const {
+  require_size(x.size(), "state size");
   require_size(xdot.size(), "derivative size");
   const Eigen::Map<const Eigen::Vector3d> v(&x[rb::kVelocity]);
   const Eigen::Map<const Eigen::Vector3d> w(&x[rb::kRate]);
   const double* q = &x[rb::kQuaternion];
-  const Eigen::Matrix3d r = body_to_ned(q);
 
   Eigen::Map<Eigen::Vector3d> position_dot(&xdot[rb::kPosition]);
   Eigen::Map<Eigen::Vector3d> velocity_dot(&xdot[rb::kVelocity]);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "validation.hpp"
@@ -19,6 +20,13 @@ void requireFiniteInput(const char* name, double v) {
 }
 
 void checkInputs(const PropulsionInputs& in) {
+  // One sum is finite exactly when every term is (NaN and infinities propagate), short of overflow near
+  // 1e308; only then are the named checks below needed to say which input is bad.
+  double sum = in.air_density_kgm3;
+  for (double u : in.throttle) sum += u;
+  for (double t : in.tilt_command_rad) sum += t;
+  for (int i = 0; i < 3; ++i) sum += in.air_velocity_body[i] + in.body_rate[i];
+  if (std::isfinite(sum) && in.air_density_kgm3 > 0.0) return;
   for (double u : in.throttle) requireFiniteInput("throttle", u);
   for (double t : in.tilt_command_rad) requireFiniteInput("tilt_command_rad", t);
   for (int i = 0; i < 3; ++i) {
@@ -65,8 +73,12 @@ void PropulsionSystem::derivatives(std::span<const double, kStates> x, const Pro
   checkInputs(in);
   const double j_rotor = params_.propeller.rotor_inertia_kgm2;
 
+  // Rotor axes and their rates need cos and sin of each tilt: computed once per actuator, not per use.
+  std::array<double, kTiltActuators> cos_tilt{}, sin_tilt{};
   for (int j = 0; j < kTiltActuators; ++j) {
     const auto k = static_cast<std::size_t>(j);
+    cos_tilt[k] = std::cos(x[k]);
+    sin_tilt[k] = std::sin(x[k]);
     out.tilt_rad[k] = x[k];
     out.tilt_rate_rad_s[k] = tilt_[k].derivative(x[k], in.tilt_command_rad[k]);
     xdot[k] = out.tilt_rate_rad_s[k];
@@ -78,9 +90,13 @@ void PropulsionSystem::derivatives(std::span<const double, kStates> x, const Pro
     const auto k = static_cast<std::size_t>(i);
     const RotorGeometry& g = params_.rotors[k];
     RotorOutput& r = out.rotors[k];
-    const double tilt = g.tilt_actuator >= 0 ? x[static_cast<std::size_t>(g.tilt_actuator)] : 0.0;
     r.omega_rad_s = std::max(x[static_cast<std::size_t>(omegaIndex(i))], 0.0);
-    r.axis = g.axis(tilt);
+    if (g.tilt_actuator >= 0) {
+      const auto a = static_cast<std::size_t>(g.tilt_actuator);
+      r.axis = cos_tilt[a] * g.axis_cruise + sin_tilt[a] * g.axis_vtol;  // RotorGeometry::axis, trig reused
+    } else {
+      r.axis = g.axis_vtol;
+    }
     const Eigen::Vector3d local_velocity = in.air_velocity_body + in.body_rate.cross(g.position_m);
     r.inflow_mps = local_velocity.dot(r.axis);
     const PropellerLoads loads = propeller_.loads(r.omega_rad_s, r.inflow_mps, in.air_density_kgm3);
@@ -111,15 +127,17 @@ void PropulsionSystem::derivatives(std::span<const double, kStates> x, const Pro
     xdot[w] = omega_dot;
 
     const double sigma = spinSign(g.spin);
-    const double tilt = g.tilt_actuator >= 0 ? x[static_cast<std::size_t>(g.tilt_actuator)] : 0.0;
-    const double tilt_rate =
-        g.tilt_actuator >= 0 ? out.tilt_rate_rad_s[static_cast<std::size_t>(g.tilt_actuator)] : 0.0;
+    Eigen::Vector3d axis_rate = Eigen::Vector3d::Zero();  // RotorGeometry::axisRate, trig reused
+    if (g.tilt_actuator >= 0) {
+      const auto a = static_cast<std::size_t>(g.tilt_actuator);
+      axis_rate = out.tilt_rate_rad_s[a] * (-sin_tilt[a] * g.axis_cruise + cos_tilt[a] * g.axis_vtol);
+    }
     const Eigen::Vector3d angular_momentum = j_rotor * sigma * r.omega_rad_s * r.axis;
     // The motor applies (Q + J omega_dot) along the spin vector to the rotor; the airframe gets
     // the opposite. The rest of -dh/dt (inertial) is the gyroscopic part.
     r.reaction_moment_body = -sigma * (r.torque_nm + j_rotor * omega_dot) * r.axis;
     r.gyroscopic_moment_body =
-        -j_rotor * sigma * r.omega_rad_s * g.axisRate(tilt, tilt_rate) - in.body_rate.cross(angular_momentum);
+        -j_rotor * sigma * r.omega_rad_s * axis_rate - in.body_rate.cross(angular_momentum);
     r.force_body = r.thrust_n * r.axis;
     r.moment_body = g.position_m.cross(r.force_body) + r.reaction_moment_body + r.gyroscopic_moment_body;
     out.force_body += r.force_body;

@@ -160,6 +160,8 @@ class TrimNlp final : public Ipopt::TNLP {
   const Decision& solution() const { return solution_; }
   bool have_feasible() const { return have_feasible_; }
   const Decision& best_feasible() const { return best_; }
+  double least_violation() const { return least_violation_; }
+  const Decision& least_violation_point() const { return least_point_; }
 
  private:
   bool evaluate(const Decision& z, Number* g, Index m) {
@@ -170,6 +172,11 @@ class TrimNlp final : public Ipopt::TNLP {
       g[j] = all[static_cast<std::size_t>(problem_.active_constraint(j))];
       if (!std::isfinite(g[j])) return false;
       worst = std::max(worst, std::fabs(g[j]));
+    }
+    if (!have_any_ || worst < least_violation_) {
+      have_any_ = true;
+      least_violation_ = worst;
+      least_point_ = z;
     }
     if (worst <= threshold_) {
       const double f = problem_.objective(z, scratch_);
@@ -190,6 +197,9 @@ class TrimNlp final : public Ipopt::TNLP {
   bool have_feasible_ = false;
   double best_objective_ = 0.0;
   Decision best_ = Decision::Zero();
+  bool have_any_ = false;
+  double least_violation_ = 0.0;
+  Decision least_point_ = Decision::Zero();
   vehicle::Kp2Outputs scratch_;
 };
 
@@ -228,6 +238,8 @@ SolveOutcome solve_with_ipopt(const TrimProblem& problem, const Decision& start,
     out.solution = nlp->solution();
     out.have_feasible = nlp->have_feasible();
     out.best_feasible = nlp->best_feasible();
+    out.least_violation = nlp->least_violation();
+    out.least_violation_point = nlp->least_violation_point();
     if (!out.ran) out.message = out.status_name;
   } catch (const std::exception& e) {
     out.ran = false;

@@ -18,6 +18,10 @@ struct SolveOutcome {
   // (the model is only piecewise smooth, so Ipopt can stall near a kink after passing feasible points).
   bool have_feasible = false;
   Decision best_feasible = Decision::Zero();
+  // The point with the smallest largest-constraint violation evaluated during the run (a start for
+  // polish_feasibility() when Ipopt stalls at a kink before reaching the threshold).
+  double least_violation = 0.0;
+  Decision least_violation_point = Decision::Zero();
 };
 
 // Runs Ipopt on the trim problem: dense central-difference constraint Jacobian, limited-memory Hessian.

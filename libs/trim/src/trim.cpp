@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ipopt_adapter.hpp"
+#include "polish.hpp"
 #include "trim_problem.hpp"
 
 namespace vdt::trim {
@@ -97,7 +98,19 @@ TrimResult solve_from(const TrimProblem& problem, const Decision& start, const D
   // Candidates must hold every constraint (accelerations and actuator balances) with a wide margin.
   const double threshold = std::min(1e-2 * request.residual_tolerance, kActuatorTolerance);
   detail::SolveOutcome outcome = detail::solve_with_ipopt(problem, start, lo, hi, threshold);
-  bool fallback = false;
+  bool fallback = false, polished = false;
+  if (!outcome.optimal && !outcome.infeasible && outcome.ran) {
+    // Ipopt stalled (typically circling a kink of the piecewise-linear model, where its dual infeasibility
+    // cannot vanish). Newton on the constraints alone from the closest point it saw makes that point an
+    // exact trim; the least-power of it and the best feasible point evaluated is returned.
+    const auto exact = detail::polish_feasibility(problem, outcome.least_violation_point, lo, hi, threshold);
+    if (exact &&
+        (!outcome.have_feasible || problem.objective(*exact) < problem.objective(outcome.best_feasible))) {
+      outcome.best_feasible = *exact;
+      outcome.have_feasible = true;
+      polished = true;
+    }
+  }
   if (!outcome.optimal && outcome.have_feasible) {
     outcome.solution = outcome.best_feasible;
     fallback = true;
@@ -118,8 +131,10 @@ TrimResult solve_from(const TrimProblem& problem, const Decision& start, const D
     r.status = TrimStatus::kConverged;
     why << "residual " << r.residual << " (max body acceleration)";
     if (fallback) {
-      why << "; Ipopt stopped before optimality (" << outcome.status_name
-          << "): the least-power feasible point it evaluated is returned (a valid trim, not proven optimal)";
+      why << "; Ipopt stopped before optimality (" << outcome.status_name << ")"
+          << (polished ? ": its closest point, made exact by Newton steps on the constraints, is returned"
+                       : ": the least-power feasible point it evaluated is returned")
+          << " (a valid trim, not proven least-power)";
     }
   } else if (outcome.infeasible) {
     r.status = TrimStatus::kInfeasible;
@@ -159,15 +174,23 @@ TrimResult trim(const vehicle::Kp2Model& model, const TrimRequest& request) {
     starts.push_back(problem.initial_guess(tilt));
     if (request.tilt_rad) break;
   }
-  std::optional<TrimResult> infeasible, first;
+  // A fixed-tilt request has one cold start; pitch 0 there finds the low-alpha branch that a warm start from
+  // a slower, high-alpha point can miss (the problem is non-convex).
+  std::optional<TrimResult> infeasible, first, best;
   for (const Decision& start : starts) {
     TrimResult r = solve_from(problem, start, lo, hi);
-    if (r.ok() || r.status == TrimStatus::kSolverError) return r;
+    if (r.status == TrimStatus::kSolverError) return r;
+    if (r.ok()) {
+      // Every start is tried: each converged one is a trim, and the least-power one is returned.
+      if (!best || r.bus_power_w < best->bus_power_w) best = std::move(r);
+      continue;
+    }
     if (r.status == TrimStatus::kInfeasible && !infeasible)
       infeasible = std::move(r);
     else if (!first)
       first = std::move(r);
   }
+  if (best) return std::move(*best);
   // Local infeasibility from some start and no feasible point from any: reported as infeasible.
   return infeasible ? std::move(*infeasible) : std::move(*first);
 }
@@ -181,6 +204,25 @@ std::vector<TrimResult> trim_sweep(const vehicle::Kp2Model& model, const std::ve
   for (double v : airspeeds_mps) {
     TrimRequest req = base;
     req.airspeed_mps = v;
+    if (warm.size() > 0) req.initial_guess = warm;
+    TrimResult r = trim(model, req);
+    if (r.ok()) warm = r.decision;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<TrimResult> trim_scheduled_sweep(const vehicle::Kp2Model& model,
+                                             const std::vector<double>& airspeeds_mps,
+                                             const TiltSchedule& schedule, const TrimRequest& base) {
+  std::vector<TrimResult> out;
+  out.reserve(airspeeds_mps.size());
+  Eigen::VectorXd warm = base.initial_guess ? *base.initial_guess : Eigen::VectorXd();
+  for (double v : airspeeds_mps) {
+    TrimRequest req = base;
+    req.airspeed_mps = v;
+    req.tilt_rad = schedule.tilt_at(v);
+    // The warm start carries the previous tilt; trim() clips it to this point's fixed tilt.
     if (warm.size() > 0) req.initial_guess = warm;
     TrimResult r = trim(model, req);
     if (r.ok()) warm = r.decision;

@@ -52,9 +52,12 @@ Kp2Model::Kp2Model(const Kp2Parameters& params, std::shared_ptr<const aero::Aero
 void Kp2Model::derivative(ConstState x, const Kp2Inputs& in, const Environment& env, State xdot,
                           Kp2Outputs& out) const {
   const double* q = x.data() + layout::kQuaternion;
+  // Built once and shared by the air data, the gear and the rigid body.
   const Eigen::Matrix3d r_bn = dynamics::body_to_ned(q);
   const Eigen::Vector3d v_body(x[layout::kVelocity], x[layout::kVelocity + 1], x[layout::kVelocity + 2]);
   const Eigen::Vector3d omega(x[layout::kRate], x[layout::kRate + 1], x[layout::kRate + 2]);
+  const double density = env.density_at(x[2]);
+  const double speed_of_sound = env.speed_of_sound_at(x[2]);
 
   // Air-relative kinematics at the CG; the AeroDB's rate derivatives take care of the offset of its reference
   // point.
@@ -75,8 +78,8 @@ void Kp2Model::derivative(ConstState x, const Kp2Inputs& in, const Environment& 
   out.airspeed_mps = air.airspeed_mps;
   out.alpha_rad = air.alpha_rad;
   out.beta_rad = air.beta_rad;
-  out.mach = air.airspeed_mps / env.speed_of_sound_mps;
-  out.dynamic_pressure_pa = 0.5 * env.density_kgm3 * air.airspeed_mps * air.airspeed_mps;
+  out.mach = air.airspeed_mps / speed_of_sound;
+  out.dynamic_pressure_pa = 0.5 * density * air.airspeed_mps * air.airspeed_mps;
   const aero::NondimensionalRates rates =
       aero::nondimensional_rates(omega_air, air.airspeed_mps, db.reference());
   const auto& eq = out.surfaces.equivalent;
@@ -91,8 +94,9 @@ void Kp2Model::derivative(ConstState x, const Kp2Inputs& in, const Environment& 
   c.Cn *= s.yaw;
   out.coefficients = c;
   out.aero_flags = c.flags;
+  // The wind axes from the air velocity directly: no sin/cos of the angles just computed from it.
   const aero::BodyLoads at_reference =
-      aero::body_loads(c, air.alpha_rad, air.beta_rad, out.dynamic_pressure_pa, db.reference());
+      aero::body_loads(c, aero::wind_to_body(out.air_velocity_body), out.dynamic_pressure_pa, db.reference());
   out.aero_force_body = at_reference.force_N;
   // M_cg = M_ref + r_ref x F with r_ref the reference point relative to the actual CG.
   out.aero_moment_body = at_reference.moment_Nm + aero_reference_from_cg_.cross(at_reference.force_N);
@@ -102,7 +106,7 @@ void Kp2Model::derivative(ConstState x, const Kp2Inputs& in, const Environment& 
   prop_in.tilt_command_rad = in.tilt_rad;
   prop_in.air_velocity_body = out.air_velocity_body;
   prop_in.body_rate = omega;
-  prop_in.air_density_kgm3 = env.density_kgm3;
+  prop_in.air_density_kgm3 = density;
   propulsion_.derivatives(std::span<const double, propulsion::PropulsionSystem::kStates>(
                               x.data() + layout::kPropulsion, propulsion::PropulsionSystem::kStates),
                           prop_in,
@@ -117,13 +121,13 @@ void Kp2Model::derivative(ConstState x, const Kp2Inputs& in, const Environment& 
   if (contact_.options().ground_z_ned - x[2] > gear_radius_) {
     out.contact = dynamics::ContactLoads{};
   } else {
-    out.contact = contact_.loads(body_state);
+    out.contact = contact_.loads(body_state, r_bn);
   }
 
   out.total_force_body = out.aero_force_body + out.propulsion_force_body + out.contact.force_body;
   out.total_moment_body = out.aero_moment_body + out.propulsion_moment_body + out.contact.moment_body;
   body_.derivative(body_state, out.total_force_body, out.total_moment_body,
-                   std::span<double>(xdot.data(), dynamics::rb::kSize));
+                   std::span<double>(xdot.data(), dynamics::rb::kSize), r_bn);
   out.linear_acceleration_body =
       Eigen::Vector3d(xdot[layout::kVelocity], xdot[layout::kVelocity + 1], xdot[layout::kVelocity + 2]);
   out.angular_acceleration_body =

@@ -65,9 +65,19 @@ bool Simulator::near_ground(dynamics::ConstStateView x) const {
 
 void Simulator::refresh_environment(double dt) {
   const auto x = integrator_->state();
-  const dynamics::AtmosphereState air = atmosphere_.at_ned_z(x[2]);
-  env_.density_kgm3 = air.density;
-  env_.speed_of_sound_mps = air.speed_of_sound;
+  if (!atmosphere_valid_ || !(std::fabs(x[2] - env_.reference_z_ned) <= options_.atmosphere_refresh_m)) {
+    // Central differences over +-0.5 m: exact for the linear temperature profile to O(h^2 / H^2) ~ 1e-9.
+    constexpr double kHalf = 0.5;
+    const dynamics::AtmosphereState air = atmosphere_.at_ned_z(x[2]);
+    const dynamics::AtmosphereState above = atmosphere_.at_ned_z(x[2] - kHalf);
+    const dynamics::AtmosphereState below = atmosphere_.at_ned_z(x[2] + kHalf);
+    env_.reference_z_ned = x[2];
+    env_.density_kgm3 = air.density;
+    env_.speed_of_sound_mps = air.speed_of_sound;
+    env_.density_gradient_kgm4 = (below.density - above.density) / (2.0 * kHalf);
+    env_.speed_of_sound_gradient_1ps = (below.speed_of_sound - above.speed_of_sound) / (2.0 * kHalf);
+    atmosphere_valid_ = true;
+  }
   if (wind_) {
     const double height_agl = model_.contact().options().ground_z_ned - x[2];
     // The turbulence scales need only an approximate airspeed: the ground speed of the last frame end.
@@ -92,6 +102,24 @@ void Simulator::step(double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     throw VehicleParameterError("simulator frame dt", std::to_string(dt), "must be positive and finite");
   }
+  if (cvode_ && options_.stop_at_frame) {
+    // The atmosphere is continuous in altitude (refresh_environment), so only commands and wind count as a
+    // change of what the frame holds.
+    const bool held =
+        options_.interpolate_held_frames && have_held_ && !ground_mode_ &&
+        inputs_.throttle == held_inputs_.throttle && inputs_.tilt_rad == held_inputs_.tilt_rad &&
+        inputs_.aileron_rad == held_inputs_.aileron_rad &&
+        inputs_.elevator_rad == held_inputs_.elevator_rad && inputs_.rudder_rad == held_inputs_.rudder_rad &&
+        env_.wind_ned_mps == held_wind_ && env_.wind_rate_body == held_wind_rate_;
+    // The last frame stepped past its end with the old values: restart there so the new ones start exactly
+    // at the frame boundary.
+    if (!held && cvode_->solver_ahead()) cvode_->restart_at_current_time();
+    cvode_->set_stop_at_target(!held);
+    held_inputs_ = inputs_;
+    held_wind_ = env_.wind_ned_mps;
+    held_wind_rate_ = env_.wind_rate_body;
+    have_held_ = true;
+  }
   integrator_->advance_to(integrator_->time() + dt);
   model_.contact().update_anchors(std::span<const double>(integrator_->state().data(), dynamics::rb::kSize));
   apply_step_limit(false);
@@ -109,6 +137,8 @@ void Simulator::reset(double t, const Eigen::VectorXd& x) {
   }
   model_.contact().reset_anchors(std::span<const double>(x.data(), dynamics::rb::kSize));
   integrator_->reinit(t, x);
+  have_held_ = false;
+  atmosphere_valid_ = false;
   apply_step_limit(true);
   refresh_environment(0.0);
 }

@@ -26,5 +26,6 @@ void register_recover(CLI::App& root, Shared& shared);
 void register_replay(CLI::App& root, Shared& shared);
 void register_export(CLI::App& root, Shared& shared);
 void register_report(CLI::App& root, Shared& shared);
+void register_fly(CLI::App& root, Shared& shared);
 
 }  // namespace vdt::cli

@@ -3,6 +3,7 @@
 #include <vdt_cyclone/aerodb.h>
 #include <vdt_cyclone/common.h>
 #include <vdt_cyclone/control_setpoint.h>
+#include <vdt_cyclone/engagement_command.h>
 #include <vdt_cyclone/event.h>
 #include <vdt_cyclone/link_status.h>
 #include <vdt_cyclone/operator_command.h>
@@ -133,6 +134,10 @@ Json to_j(const vdt_msg_TrainingProgress& s) {
               VDT_F(fraction_done), VDT_F(detail)};
 }
 
+Json to_j(const vdt_msg_EngagementCommand& s) {
+  return Json{VDT_F(vehicle_id), VDT_F(sequence_number), VDT_F(stamp_ns), VDT_F(operator_id), VDT_F(action)};
+}
+
 #undef VDT_F
 
 template <class CType>
@@ -140,7 +145,7 @@ Json sample_to_json(const void* sample) {
   return to_j(*static_cast<const CType*>(sample));
 }
 
-const std::array<TypeEntry, 8> kTypes{{
+const std::array<TypeEntry, 9> kTypes{{
     {"VehicleState", &vdt_msg_VehicleState_desc, &sample_to_json<vdt_msg_VehicleState>},
     {"OperatorCommand", &vdt_msg_OperatorCommand_desc, &sample_to_json<vdt_msg_OperatorCommand>},
     {"ControlSetpoint", &vdt_msg_ControlSetpoint_desc, &sample_to_json<vdt_msg_ControlSetpoint>},
@@ -149,6 +154,7 @@ const std::array<TypeEntry, 8> kTypes{{
     {"Event", &vdt_msg_Event_desc, &sample_to_json<vdt_msg_Event>},
     {"AeroDbAnnouncement", &vdt_msg_AeroDbAnnouncement_desc, &sample_to_json<vdt_msg_AeroDbAnnouncement>},
     {"TrainingProgress", &vdt_msg_TrainingProgress_desc, &sample_to_json<vdt_msg_TrainingProgress>},
+    {"EngagementCommand", &vdt_msg_EngagementCommand_desc, &sample_to_json<vdt_msg_EngagementCommand>},
 }};
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(PlotChart, RejectsBadInput) {
   plot::Chart c({"t", {}, {}, 400, 300});
   EXPECT_THROW(c.add({"bad", {1, 2, 3}, {1, 2}}), plot::PlotError);
   EXPECT_THROW(plot::Chart({"tiny", {}, {}, 50, 50}), plot::PlotError);
-  EXPECT_THROW(plot::save_stacked_png({}, "/tmp/none.png"), plot::PlotError);
+  EXPECT_THROW(plot::save_stacked_png({}, "none.png"), plot::PlotError);
   c.add({"ok", {0, 1}, {0, 1}});
   EXPECT_THROW(c.save_png("/nonexistent-dir/x.png"), plot::PlotError);
 }

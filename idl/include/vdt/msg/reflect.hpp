@@ -16,6 +16,7 @@
 #include "aerodb_reflect.hpp"
 #include "common_reflect.hpp"
 #include "control_setpoint_reflect.hpp"
+#include "engagement_command_reflect.hpp"
 #include "event_reflect.hpp"
 #include "link_status_reflect.hpp"
 #include "operator_command_reflect.hpp"

@@ -34,6 +34,10 @@ NondimensionalRates nondimensional_rates(const Eigen::Vector3d& omega_body_radps
 // Columns are the wind axes (x along the relative velocity, z in the body symmetry plane) in body FRD
 // components, so it maps wind-axis components to body-axis components.
 Eigen::Matrix3d wind_to_body(double alpha_rad, double beta_rad) noexcept;
+// The same matrix from the air velocity itself, without trigonometry: cos alpha = u / |(u, w)|,
+// sin alpha = w / |(u, w)|, cos beta = |(u, w)| / V, sin beta = v / V. Equals wind_to_body(air_data(v)) to
+// rounding (identity at zero airspeed, alpha = 0 when u = w = 0, as air_data gives).
+Eigen::Matrix3d wind_to_body(const Eigen::Vector3d& velocity_body_mps) noexcept;
 
 struct BodyLoads {
   Eigen::Vector3d force_N = Eigen::Vector3d::Zero();    // body FRD
@@ -45,6 +49,11 @@ struct BodyLoads {
 // moment reference point.
 BodyLoads body_loads(const Coefficients& c, double alpha_rad, double beta_rad, double dynamic_pressure_Pa,
                      const ReferenceGeometry& reference) noexcept;
+
+// The same with the wind-to-body matrix given (e.g. from wind_to_body(velocity), computed once per
+// evaluation).
+BodyLoads body_loads(const Coefficients& c, const Eigen::Matrix3d& wind_to_body_matrix,
+                     double dynamic_pressure_Pa, const ReferenceGeometry& reference) noexcept;
 
 // The same loads with the moment taken about another point (body FRD, same origin as the reference point).
 BodyLoads about_point(const BodyLoads& loads, const Eigen::Vector3d& point_m) noexcept;

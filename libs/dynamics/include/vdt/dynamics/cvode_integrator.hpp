@@ -64,6 +64,15 @@ class CvodeIntegrator final : public Integrator {
   // and restarts the solver from the current state, as reinit() does, so the limit holds at once.
   void set_max_step(double max_step);
 
+  // Per call: whether the next advance_to(t) makes t a stop time (CvodeOptions::stop_at_target).
+  void set_stop_at_target(bool stop);
+  // True when CVODE's internal time has run past time() (the last call interpolated back to its target).
+  bool solver_ahead() const;
+  // Discards the solver history and restarts from the current output state at time(), as reinit() does but
+  // without copying a state in: what a caller does when the held inputs change after a call that stepped
+  // past its target, so that the change takes effect exactly at time().
+  void restart_at_current_time();
+
   CvodeStats stats() const;
   const CvodeOptions& options() const { return options_; }
 

@@ -53,6 +53,8 @@ class GroundContact {
 
   // Loads for the rigid-body state x (at least 13 values, rb:: layout). No allocation.
   ContactLoads loads(std::span<const double> x) const;
+  // The same with R = body_to_ned(q) built by the caller.
+  ContactLoads loads(std::span<const double> x, const Eigen::Matrix3d& body_to_ned_matrix) const;
   // Between integrator calls: anchors of airborne points follow them; slipping anchors are dragged
   // to the friction limit. Returns the number of anchors that slipped.
   int update_anchors(std::span<const double> x);

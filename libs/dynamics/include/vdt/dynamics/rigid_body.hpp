@@ -54,6 +54,11 @@ class RigidBody {
   // q_dot = 1/2 q ⊗ (0, w) + k (1 - |q|^2) q, I w_dot = M - w x (I w). No allocation.
   void derivative(std::span<const double> x, const Eigen::Vector3d& force_body,
                   const Eigen::Vector3d& moment_body, std::span<double> xdot) const;
+  // The same with R = body_to_ned(q) already built by the caller (a vehicle model needs it for the air data
+  // too), so it is built once per derivative.
+  void derivative(std::span<const double> x, const Eigen::Vector3d& force_body,
+                  const Eigen::Vector3d& moment_body, std::span<double> xdot,
+                  const Eigen::Matrix3d& body_to_ned_matrix) const;
 
   // Diagnostics on a state array (at least 13 values).
   static Eigen::Vector3d ned_velocity(std::span<const double> x);

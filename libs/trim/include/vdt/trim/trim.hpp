@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vdt/trim/tilt_schedule.hpp"
 #include "vdt/vehicle/kp2_model.hpp"
 
 // Steady-flight trim of the assembled KP-2 model with Ipopt (docs/VEHICLE_MODEL.md, "Trim").
@@ -89,5 +90,11 @@ TrimResult trim(const vehicle::Kp2Model& model, const TrimRequest& request);
 // A sweep through transition: one trim per airspeed, each warm-started from the last converged point.
 std::vector<TrimResult> trim_sweep(const vehicle::Kp2Model& model, const std::vector<double>& airspeeds_mps,
                                    const TrimRequest& base);
+
+// The same sweep with the tilt fixed at schedule.tilt_at(V) at every point (base.tilt_rad is ignored),
+// solving throttles, pitch and elevator as a flight controller's transition schedule needs them.
+std::vector<TrimResult> trim_scheduled_sweep(const vehicle::Kp2Model& model,
+                                             const std::vector<double>& airspeeds_mps,
+                                             const TiltSchedule& schedule, const TrimRequest& base);
 
 }  // namespace vdt::trim

@@ -34,6 +34,20 @@ struct Environment {
   Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();  // velocity of the air mass
   Eigen::Vector3d wind_rate_body =
       Eigen::Vector3d::Zero();  // turbulence angular rates (Dryden p_g, q_g, r_g)
+  // Optional first-order atmosphere about reference_z_ned: the derivative uses
+  // density + density_gradient (z - reference_z) and likewise the speed of sound, so the air stays continuous
+  // in altitude within and across frames (the Simulator refreshes the expansion only every metre or so).
+  // Zero gradients (the default) mean the values above hold as they are.
+  double reference_z_ned = 0.0;
+  double density_gradient_kgm4 = 0.0;        // d density / d z_NED [kg/m^3 per m]
+  double speed_of_sound_gradient_1ps = 0.0;  // d a / d z_NED [m/s per m]
+  // Density and speed of sound at NED height z under the expansion above.
+  double density_at(double z_ned) const {
+    return density_kgm3 + density_gradient_kgm4 * (z_ned - reference_z_ned);
+  }
+  double speed_of_sound_at(double z_ned) const {
+    return speed_of_sound_mps + speed_of_sound_gradient_1ps * (z_ned - reference_z_ned);
+  }
 };
 
 // Everything the derivative computes on the way, for telemetry and tests. Loads are body FRD about the CG.

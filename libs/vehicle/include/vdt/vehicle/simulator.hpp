@@ -25,6 +25,16 @@ struct SimulatorOptions {
   // The ground step limit applies while the lowest gear point is within this height of the ground.
   double ground_proximity_m = 0.5;
   bool stop_at_frame = true;  // CVODE stop time at each frame end (zero-order hold exact)
+  // With stop_at_frame: a frame whose inputs and wind equal the previous frame's (and that is not near the
+  // ground, where the friction anchors move between frames) is integrated without a stop time, CVODE stepping
+  // past the frame end and interpolating back. If the next frame then changes something, CVODE restarts
+  // from the interpolated state at the frame boundary, so the zero-order hold stays exact; held commands
+  // (open loop, a controller holding its output) cost far fewer steps.
+  bool interpolate_held_frames = true;
+  // The atmosphere is expanded to first order about the altitude where it was last evaluated
+  // (Environment::density_at) and re-evaluated after this much altitude change: the neglected curvature is
+  // ~(dz / 10 km)^2 / 2, 5e-9 relative at 1 m, and the air stays continuous within and across frames.
+  double atmosphere_refresh_m = 1.0;
   double rk4_step_s = 0.002;
   dynamics::AtmosphereOptions atmosphere{};
   std::optional<dynamics::WindOptions> wind{};
@@ -82,6 +92,11 @@ class Simulator {
   std::unique_ptr<dynamics::Integrator> integrator_;
   dynamics::CvodeIntegrator* cvode_ = nullptr;  // non-owning view of integrator_ when it is CVODE
   bool ground_mode_ = true;
+  // What the previous frame held (for interpolate_held_frames).
+  bool have_held_ = false;
+  Kp2Inputs held_inputs_{};
+  Eigen::Vector3d held_wind_ = Eigen::Vector3d::Zero(), held_wind_rate_ = Eigen::Vector3d::Zero();
+  bool atmosphere_valid_ = false;
 };
 
 }  // namespace vdt::vehicle

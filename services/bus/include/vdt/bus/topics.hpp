@@ -25,6 +25,10 @@ inline constexpr Topic<msg::VehicleState> physical_state{"vdt/physical/vehicle_s
                                                          "state of each aircraft from its telemetry, from d2p-gateway"};
 inline constexpr Topic<msg::OperatorCommand> operator_command{"vdt/operator/command", kCommandQos,
                                                               "operator commands to a twin"};
+inline constexpr Topic<msg::VehicleState> twin_reanchor{"vdt/twin/reanchor", kCommandQos,
+                                                        "aircraft state a twin must jump to, from d2p-gateway at engagement"};
+inline constexpr Topic<msg::EngagementCommand> engagement_command{"vdt/d2p/engagement_command", kCommandQos,
+                                                                  "engage or disengage an aircraft from its twin"};
 inline constexpr Topic<msg::ControlSetpoint> control_setpoint{"vdt/d2p/control_setpoint", kStreamQos,
                                                               "setpoints sent to each aircraft, as sent"};
 inline constexpr Topic<msg::LinkStatus> link_status{"vdt/d2p/link_status", kStatusQos,
@@ -45,6 +49,8 @@ void for_each_topic(F&& f) {
   f(topics::twin_state);
   f(topics::physical_state);
   f(topics::operator_command);
+  f(topics::twin_reanchor);
+  f(topics::engagement_command);
   f(topics::control_setpoint);
   f(topics::link_status);
   f(topics::service_health);

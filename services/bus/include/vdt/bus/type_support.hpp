@@ -3,6 +3,7 @@
 
 #include <vdt/msg/aerodbPubSubTypes.h>
 #include <vdt/msg/control_setpointPubSubTypes.h>
+#include <vdt/msg/engagement_commandPubSubTypes.h>
 #include <vdt/msg/eventPubSubTypes.h>
 #include <vdt/msg/link_statusPubSubTypes.h>
 #include <vdt/msg/operator_commandPubSubTypes.h>
@@ -30,6 +31,7 @@ VDT_BUS_TYPE_SUPPORT(ServiceHealth)
 VDT_BUS_TYPE_SUPPORT(Event)
 VDT_BUS_TYPE_SUPPORT(AeroDbAnnouncement)
 VDT_BUS_TYPE_SUPPORT(TrainingProgress)
+VDT_BUS_TYPE_SUPPORT(EngagementCommand)
 #undef VDT_BUS_TYPE_SUPPORT
 
 template <class T>

@@ -1,0 +1,17 @@
+# flight-dynamics: the digital twins. Paths are relative to this file.
+flight_dynamics:
+  mode: realtime            # or lockstep: as fast as possible (tests, batch runs)
+  state_rate_hz: 100
+  control_rate_hz: 250
+  aerodb: ../build/data/kp2_aerodb.json
+  gains: control/kp2_gains.yaml
+  envelope:
+    max_speed_mps: 30
+    max_climb_mps: 5
+    max_altitude_m: 120
+    max_distance_m: 5000
+  vehicles:
+    - id: kp2-1
+      start_ned_m: [0, 0, 0]
+      yaw_deg: 0
+      origin: {latitude_deg: 37.5407, longitude_deg: 127.0793, altitude_m: 40}   # Konkuk University, Seoul

@@ -1,0 +1,83 @@
+#pragma once
+// Control allocation for the KP-2 (docs/CONTROL.md, "Allocation"): a weighted pseudo-inverse of the
+// effectiveness matrix of the four rotors (tilt-dependent axes) and the three equivalent surfaces, with
+// sequential desaturation, and the inversion of the propeller model from thrust to throttle.
+#include <Eigen/Core>
+#include <array>
+
+#include "vdt/control/rate_control.hpp"
+#include "vdt/control/vehicle_state.hpp"
+#include "vdt/propulsion/motor.hpp"
+#include "vdt/propulsion/propeller.hpp"
+#include "vdt/propulsion/propulsion_system.hpp"
+#include "vdt/vehicle/kp2_model.hpp"
+
+namespace vdt::control {
+
+struct AllocatorParams {
+  double aileron_max_rad = 0.3490658503988659;   // 20 deg of the 25 deg servo travel
+  double elevator_max_rad = 0.3490658503988659;  // 20 deg
+  double rudder_max_rad = 0.08726646259971647;   // 5 deg: what the ruddervators have left around the elevator
+  // Control derivatives per rad (the KP-2 AeroDB at alpha = beta = 0, 25 m/s; checked by a test).
+  double cl_delta_a = -0.167;
+  double cm_delta_e = -1.41;
+  double cn_delta_r = -0.0529;
+  double wing_area_m2 = 0.8544;  // seed paper reference area
+  double span_m = 2.0;
+  double chord_m = 0.2995;
+  void validate() const;
+};
+
+// Virtual control rows: roll, pitch, yaw moment [N m], body x and z force [N].
+using VirtualControl = Eigen::Matrix<double, 5, 1>;
+// Actuators: thrust of FR, RL, FL, RR as a fraction of the static maximum; aileron, elevator, rudder as a
+// fraction of their maximum.
+inline constexpr int kActuators = 7;
+using ActuatorVector = Eigen::Matrix<double, kActuators, 1>;
+using Effectiveness = Eigen::Matrix<double, 5, kActuators>;
+
+struct AllocationRequest {
+  Eigen::Vector3d torque_nm = Eigen::Vector3d::Zero();
+  double force_x_n = 0.0;
+  double force_z_n = 0.0;
+  // Row weights of the two force rows: 1 controls that axis, 0 leaves it free (the moment rows weigh 1).
+  double weight_x = 0.0;
+  double weight_z = 1.0;
+  std::array<double, 2> tilt_command_rad{1.5707963267948966, 1.5707963267948966};
+  double rear_rotor_limit = 1.0;  // upper bound of the rear rotors, 0 = stopped (fixed-wing)
+};
+
+struct AllocationResult {
+  vehicle::Kp2Inputs inputs{};
+  ActuatorVector actuators = ActuatorVector::Zero();
+  VirtualControl demanded = VirtualControl::Zero();
+  VirtualControl achieved = VirtualControl::Zero();  // B * actuators
+  std::array<double, 4> thrust_n{};
+  AxisSaturation saturation{};
+};
+
+class ControlAllocator {
+ public:
+  ControlAllocator(const AllocatorParams& p, const propulsion::PropulsionParams& propulsion);
+
+  // Effectiveness at the given tilts (left, right) and dynamic pressure.
+  Effectiveness effectiveness(const std::array<double, 2>& tilt_rad, double dynamic_pressure_pa) const;
+  AllocationResult allocate(const AllocationRequest& request, const VehicleState& state) const;
+
+  // Throttle that gives `thrust_n` at the axial inflow, density and bus voltage (inverse of the
+  // propeller and motor model, bisection on the rotor speed).
+  double throttle_for_thrust(double thrust_n, double inflow_mps, double density_kgm3, double bus_v) const;
+  double max_static_thrust_n() const { return max_thrust_n_; }
+  double reaction_torque_ratio_m() const { return km_; }
+  const AllocatorParams& params() const { return p_; }
+
+ private:
+  AllocatorParams p_;
+  propulsion::PropulsionParams propulsion_;
+  propulsion::Propeller propeller_;
+  propulsion::Motor motor_;
+  double max_thrust_n_;
+  double km_;  // shaft torque per thrust at the static reference point
+};
+
+}  // namespace vdt::control

@@ -1,0 +1,193 @@
+#include "vdt/control/allocator.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+#include "vdt/control/errors.hpp"
+
+namespace vdt::control {
+
+namespace {
+
+constexpr int kRowX = 3;
+constexpr int kRowZ = 4;
+
+// PX4 ControlAllocationSequentialDesaturation::computeDesaturationGain: the shift along d that brings the
+// largest violations of both bounds back (sum of the most negative and most positive needed gains).
+double desaturation_gain(const ActuatorVector& u, const ActuatorVector& d, const ActuatorVector& lo,
+                         const ActuatorVector& hi) {
+  double k_min = 0.0;
+  double k_max = 0.0;
+  for (int i = 0; i < kActuators; ++i) {
+    if (std::fabs(d[i]) < 1e-9) continue;
+    if (u[i] < lo[i]) {
+      const double k = (lo[i] - u[i]) / d[i];
+      k_min = std::min(k_min, k);
+      k_max = std::max(k_max, k);
+    }
+    if (u[i] > hi[i]) {
+      const double k = (hi[i] - u[i]) / d[i];
+      k_min = std::min(k_min, k);
+      k_max = std::max(k_max, k);
+    }
+  }
+  return k_min + k_max;
+}
+
+// Shifts u along d (twice, the second half-step balances upper against lower violations, as PX4), with the
+// total gain kept in [k_lo, k_hi]. Returns the gain applied.
+double desaturate(ActuatorVector& u, const ActuatorVector& d, const ActuatorVector& lo, const ActuatorVector& hi,
+                  double k_lo, double k_hi) {
+  double total = 0.0;
+  for (double share : {1.0, 0.5}) {
+    const double k = std::clamp(total + share * desaturation_gain(u, d, lo, hi), k_lo, k_hi) - total;
+    u += k * d;
+    total += k;
+  }
+  return total;
+}
+
+}  // namespace
+
+void AllocatorParams::validate() const {
+  require_in("allocation.aileron_max_deg", aileron_max_rad, 0.0, 0.5);
+  require_in("allocation.elevator_max_deg", elevator_max_rad, 0.0, 0.5);
+  require_in("allocation.rudder_max_deg", rudder_max_rad, 0.0, 0.5);
+  require_in("allocation.cl_delta_a", cl_delta_a, -5.0, 5.0);
+  require_in("allocation.cm_delta_e", cm_delta_e, -10.0, 10.0);
+  require_in("allocation.cn_delta_r", cn_delta_r, -5.0, 5.0);
+  require_in("allocation.wing_area_m2", wing_area_m2, 1e-3, 100.0);
+  require_in("allocation.span_m", span_m, 1e-2, 100.0);
+  require_in("allocation.chord_m", chord_m, 1e-3, 10.0);
+}
+
+ControlAllocator::ControlAllocator(const AllocatorParams& p, const propulsion::PropulsionParams& propulsion)
+    : p_(p),
+      propulsion_(propulsion),
+      propeller_(propulsion.propeller),
+      motor_(propulsion.motor, propeller_.referenceOmega()),
+      max_thrust_n_(propeller_.loads(propeller_.referenceOmega(), 0.0, propulsion.propeller.reference_density_kgm3)
+                        .thrust_n),
+      km_(propeller_.referenceTorque() / max_thrust_n_) {
+  p_.validate();
+  propulsion_.validate();
+}
+
+Effectiveness ControlAllocator::effectiveness(const std::array<double, 2>& tilt, double qbar) const {
+  Effectiveness b = Effectiveness::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const auto& g = propulsion_.rotors[static_cast<std::size_t>(i)];
+    const double t = g.tilt_actuator >= 0 ? tilt[static_cast<std::size_t>(g.tilt_actuator)] : 1.5707963267948966;
+    const Eigen::Vector3d a = g.axis(t);
+    const double sigma = propulsion::spinSign(g.spin);
+    // Moment of unit thrust: lever arm plus the shaft reaction (against the rotor's angular velocity).
+    b.block<3, 1>(0, i) = max_thrust_n_ * (g.position_m.cross(a) - sigma * km_ * a);
+    b(kRowX, i) = max_thrust_n_ * a.x();
+    b(kRowZ, i) = max_thrust_n_ * a.z();
+  }
+  const double q = std::max(0.0, qbar) * p_.wing_area_m2;
+  b(0, 4) = q * p_.span_m * p_.cl_delta_a * p_.aileron_max_rad;
+  b(1, 5) = q * p_.chord_m * p_.cm_delta_e * p_.elevator_max_rad;
+  b(2, 6) = q * p_.span_m * p_.cn_delta_r * p_.rudder_max_rad;
+  return b;
+}
+
+double ControlAllocator::throttle_for_thrust(double thrust_n, double inflow, double rho, double bus_v) const {
+  if (!(thrust_n > 0.0)) return 0.0;
+  const double omega_max = 1.6 * propeller_.referenceOmega();
+  double lo = 0.0;
+  double hi = omega_max;
+  if (propeller_.loads(hi, inflow, rho).thrust_n < thrust_n) {
+    lo = hi;
+  } else {
+    for (int k = 0; k < 20; ++k) {  // 1.8e3 rad/s / 2^20: far below a rotor's speed resolution
+      const double mid = 0.5 * (lo + hi);
+      (propeller_.loads(mid, inflow, rho).thrust_n < thrust_n ? lo : hi) = mid;
+    }
+  }
+  const double omega = 0.5 * (lo + hi);
+  return std::clamp(omega / (motor_.speedConstant() * bus_v), 0.0, 1.0);
+}
+
+AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const VehicleState& s) const {
+  AllocationResult out;
+  std::array<double, 2> tilt = r.tilt_command_rad;
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (std::isfinite(s.tilt_rad[k])) tilt[k] = s.tilt_rad[k];
+  }
+  const Eigen::Vector3d v_air = s.air_velocity();
+  const double rho = s.air_density_kgm3 > 0.0 ? s.air_density_kgm3 : 1.225;
+  const double qbar = 0.5 * rho * v_air.squaredNorm();
+  Effectiveness b = effectiveness(tilt, qbar);
+  if (r.rear_rotor_limit <= 1e-6) {
+    // Stopped rotors are not actuators: left in, the pseudo-inverse would lean on them and lose the moment.
+    b.col(propulsion::kRearLeft).setZero();
+    b.col(propulsion::kRearRight).setZero();
+  }
+
+  out.demanded << r.torque_nm, r.force_x_n, r.force_z_n;
+  Eigen::Matrix<double, 5, 1> w;
+  w << 1.0, 1.0, 1.0, std::clamp(r.weight_x, 0.0, 1.0), std::clamp(r.weight_z, 0.0, 1.0);
+  const Effectiveness wb = w.asDiagonal() * b;
+  Eigen::JacobiSVD<Eigen::Matrix<double, 5, kActuators>> svd(wb, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  svd.setThreshold(1e-3);
+  const Eigen::Matrix<double, kActuators, 5> pinv =
+      svd.solve(Eigen::Matrix<double, 5, 5>::Identity()) * w.asDiagonal().toDenseMatrix();
+
+  const double bus_v = std::isfinite(s.battery_voltage_v) && s.battery_voltage_v > 1.0
+                           ? s.battery_voltage_v
+                           : propulsion_.motor.reference_voltage_v;
+  // What full throttle gives at this voltage and density (static): the rotors' upper bound.
+  const double v_ratio = bus_v / propulsion_.motor.reference_voltage_v;
+  const double upper = std::min(1.0, v_ratio * v_ratio * rho / propulsion_.propeller.reference_density_kgm3);
+  ActuatorVector lo, hi;
+  lo << 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0;
+  hi << upper, upper, upper, upper, 1.0, 1.0, 1.0;
+  const double rear = std::clamp(r.rear_rotor_limit, 0.0, 1.0) * upper;
+  hi[propulsion::kRearLeft] = rear;
+  hi[propulsion::kRearRight] = rear;
+
+  // Sequential desaturation, priorities: roll/pitch, then vertical force, then forward force, then yaw.
+  VirtualControl no_yaw = out.demanded;
+  no_yaw[2] = 0.0;
+  ActuatorVector u = pinv * no_yaw;
+  const ActuatorVector d_z = pinv.col(kRowZ);
+  const ActuatorVector d_x = pinv.col(kRowX);
+  const ActuatorVector d_yaw = pinv.col(2);
+  constexpr double kFree = 1e9;
+  desaturate(u, d_z, lo, hi, -kFree, kFree);
+  const double fx = r.force_x_n;
+  desaturate(u, d_x, lo, hi, fx > 0.0 ? -fx : 0.0, fx > 0.0 ? 0.0 : -fx);  // only reduce |Fx|
+  desaturate(u, d_z, lo, hi, -kFree, kFree);
+  const double mz = r.torque_nm.z();
+  u += mz * d_yaw;
+  desaturate(u, d_yaw, lo, hi, mz > 0.0 ? -mz : 0.0, mz > 0.0 ? 0.0 : -mz);  // reduce yaw, never reverse it
+  desaturate(u, d_z, lo, hi, -kFree, kFree);
+  u = u.cwiseMax(lo).cwiseMin(hi);
+  out.actuators = u;
+  out.achieved = b * u;
+  for (int k = 0; k < 3; ++k) {
+    const double e = out.demanded[k] - out.achieved[k];
+    const double tol = 1e-3 + 1e-3 * std::fabs(out.demanded[k]);
+    out.saturation.positive[static_cast<std::size_t>(k)] = e > tol;
+    out.saturation.negative[static_cast<std::size_t>(k)] = e < -tol;
+  }
+
+  for (int i = 0; i < 4; ++i) {
+    const auto& g = propulsion_.rotors[static_cast<std::size_t>(i)];
+    const double t = g.tilt_actuator >= 0 ? tilt[static_cast<std::size_t>(g.tilt_actuator)] : 1.5707963267948966;
+    const Eigen::Vector3d a = g.axis(t);
+    const double inflow = (v_air + s.body_rate.cross(g.position_m)).dot(a);
+    const double thrust = u[i] * max_thrust_n_;
+    out.thrust_n[static_cast<std::size_t>(i)] = thrust;
+    out.inputs.throttle[static_cast<std::size_t>(i)] = throttle_for_thrust(thrust, inflow, rho, bus_v);
+  }
+  out.inputs.tilt_rad = r.tilt_command_rad;
+  out.inputs.aileron_rad = u[4] * p_.aileron_max_rad;
+  out.inputs.elevator_rad = u[5] * p_.elevator_max_rad;
+  out.inputs.rudder_rad = u[6] * p_.rudder_max_rad;
+  return out;
+}
+
+}  // namespace vdt::control

@@ -1,0 +1,65 @@
+#pragma once
+// The vehicle's MAVLink endpoint without a socket: datagrams in, frames out. It parses (and, with a key,
+// verifies signatures), drops what PX4 drops (its own sysid/compid, other targets), answers COMMAND_LONG /
+// COMMAND_INT with COMMAND_ACK, TIMESYNC requests, SET_MESSAGE_INTERVAL and REQUEST_MESSAGE, passes
+// setpoints to the commander and streams telemetry at its rates.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "vdt/mavlink/frame.hpp"
+#include "vdt/mavlink/parser.hpp"
+#include "vdt/mavlink/sender.hpp"
+#include "vdt/mavlink/signing.hpp"
+#include "vdt/px4sim/commander.hpp"
+#include "vdt/px4sim/telemetry.hpp"
+
+namespace vdt::px4sim {
+
+struct SigningOptions {
+  mavlink::SigningKey key;
+  bool require_signed = true;  // MAV_SIGN_MODE "always": unsigned frames rejected except the allow-list
+  std::uint8_t link_id = 0;
+  mavlink::UnixClock clock = mavlink::system_unix_us;
+};
+
+struct NodeCounters {
+  std::uint64_t ignored_own_source = 0;  // frames carrying the vehicle's own sysid/compid
+  std::uint64_t ignored_target = 0;      // commands and setpoints addressed to someone else
+  std::uint64_t setpoints_accepted = 0;
+  std::uint64_t setpoints_rejected = 0;
+  std::uint64_t commands = 0;
+};
+
+class Px4Node {
+ public:
+  Px4Node(Commander& commander, std::optional<SigningOptions> signing = std::nullopt);
+
+  // One datagram from the peer at now_s; immediate replies are appended to `out`.
+  void receive(std::span<const std::uint8_t> datagram, double now_s, std::vector<mavlink::Frame>& out);
+  // Status texts and the telemetry due at now_s, from the measured snapshot.
+  void emit(double now_s, const VehicleSnapshot& measured, std::vector<mavlink::Frame>& out);
+
+  [[nodiscard]] const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }
+  [[nodiscard]] const NodeCounters& counters() const { return counters_; }
+  TelemetryRates& rates() { return rates_; }
+
+  // One message of the telemetry set built from the last snapshot (REQUEST_MESSAGE); false if not one.
+  bool build(std::uint32_t msgid, double now_s, std::vector<mavlink::Frame>& out);
+
+ private:
+  void dispatch(const mavlink::Frame& f, double now_s, std::vector<mavlink::Frame>& out);
+  void command(const mavlink::CommandLong& c, std::uint8_t from_sys, std::uint8_t from_comp, double now_s,
+               std::vector<mavlink::Frame>& out);
+  [[nodiscard]] bool for_us(std::uint8_t target_system, std::uint8_t target_component) const;
+
+  Commander& commander_;
+  mavlink::StreamParser parser_;
+  mavlink::Sender sender_;
+  TelemetryRates rates_;
+  VehicleSnapshot last_{};
+  NodeCounters counters_{};
+};
+
+}  // namespace vdt::px4sim

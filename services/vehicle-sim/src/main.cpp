@@ -1,0 +1,153 @@
+// vehicle-sim: the aircraft stand-in. It speaks only MAVLink over UDP, on PX4 SITL's offboard/API link
+// (server 127.0.0.1:14580, locked onto the first sender), so a bridge that works against it also works
+// against a real PX4. Inside: the KP-2 model with the "real aircraft" parameter set, the libs/control
+// autopilot and PX4's commander rules (vdt::px4sim). No DDS (docs/VEHICLE_SIM.md).
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "sim_config.hpp"
+#include "vdt/app/logger.hpp"
+#include "vdt/app/program.hpp"
+#include "vdt/app/stop_signal.hpp"
+#include "vdt/control/gains.hpp"
+#include "vdt/mavlink/error.hpp"
+#include "vdt/mavlink_router/peer_lock.hpp"
+#include "vdt/mavlink_router/udp_socket.hpp"
+#include "vdt/vehicle/load_parameters.hpp"
+#include "vehicle_loop.hpp"
+
+namespace {
+
+namespace mr = vdt::mavlink_router;
+namespace vs = vdt::vehicle_sim;
+
+vdt::mavlink::SigningKey read_key(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw vdt::config::ConfigError(file.string(), 0, 0, "vehicle_sim.signing.key_file", "cannot be read");
+  std::string hex;
+  in >> hex;  // the first word: 64 hex digits
+  try {
+    return vdt::mavlink::SigningKey::from_hex(hex);
+  } catch (const vdt::mavlink::MavlinkError& e) {
+    throw vdt::config::ConfigError(file.string(), 1, 0, "vehicle_sim.signing.key_file", e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  vdt::app::StopSignal stop;  // before any other thread
+  const std::string name = "vehicle-sim";
+  CLI::App cli{"vehicle-sim: a KP-2 that speaks MAVLink over UDP like PX4 SITL (offboard link, server on "
+               "127.0.0.1:14580 locked onto the first sender)",
+               name};
+  vdt::app::CommonOptions common;
+  vdt::app::add_common_options(cli, common);
+  bool check_config = false;
+  std::optional<int> port;
+  std::optional<double> speed;
+  cli.add_flag("--check-config", check_config, "validate the configuration and exit");
+  cli.add_option("--port", port, "UDP port to listen on (0: any free port, logged in link.open)")
+      ->check(CLI::Range(0, 65535));
+  cli.add_option("--speed", speed, "simulated seconds per wall-clock second (0.1..50)")->check(CLI::Range(0.1, 50.0));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? vdt::app::kExitOk : vdt::app::kExitUsage;
+  }
+
+  return vdt::app::run_guarded(name, [&]() -> int {
+    auto doc = vdt::app::load_config(common);
+    vs::VehicleSimConfig config = vs::read_vehicle_sim_config(doc.root());
+    doc.reject_unknown_keys();
+    const vdt::vehicle::Kp2Parameters params =
+        config.vehicle_file ? vdt::vehicle::load_kp2_parameters_file(*config.vehicle_file) : vdt::vehicle::Kp2Parameters{};
+    const vdt::control::ControlGains gains =
+        config.gains_file ? vdt::control::load_control_gains_file(*config.gains_file) : vdt::control::ControlGains{};
+    std::optional<vdt::px4sim::SigningOptions> signing;
+    if (config.signing_key_file) {
+      signing = vdt::px4sim::SigningOptions{read_key(*config.signing_key_file), config.signing_required,
+                                            config.signing_link_id, vdt::mavlink::system_unix_us};
+    }
+    if (port) config.bind.port = static_cast<std::uint16_t>(*port);
+    if (speed) config.speed = *speed;
+    if (check_config) {
+      std::cout << doc.source() << ": configuration is valid\n";
+      return vdt::app::kExitOk;
+    }
+    vdt::app::Logger log(name, vdt::app::parse_log_level(common.log_level),
+                         vdt::app::parse_log_format(common.log_format));
+
+    vs::VehicleLoop loop(config, params, gains, std::move(signing));
+    mr::UdpSocket socket(config.bind);
+    mr::PeerLock peer(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(config.peer_timeout_s)));
+    const auto local = socket.local_address();
+    log.info("link.open", {{"local", mr::to_string(local)}, {"port", static_cast<int>(local.port)}});
+    log.info("vehicle_sim.ready",
+             {{"config", doc.source()}, {"sysid", static_cast<int>(config.px4.sysid)},
+              {"physics_hz", config.physics_rate_hz}, {"speed", config.speed},
+              {"signing", !config.signing_key_file ? std::string("off")
+                                                   : config.signing_required ? "required" : "optional"},
+              {"version", std::string(vdt::app::version())}});
+    log.flush();
+
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    std::array<std::uint8_t, 65536> buffer{};
+    std::uint64_t refused = 0, overruns = 0, sent = 0, send_errors = 0;
+    auto last_mode = loop.commander().nav_state();
+    bool last_armed = false;
+    while (!stop.stop_requested()) {
+      for (;;) {  // drain every datagram waiting
+        const mr::ReceiveResult r = socket.receive(buffer);
+        if (r.status != mr::IoStatus::done) break;
+        const auto admit = peer.admit(r.from, Clock::now());
+        if (admit == mr::PeerLock::Admit::refused) {
+          ++refused;
+          continue;
+        }
+        if (admit == mr::PeerLock::Admit::locked) {
+          log.info("link.peer", {{"peer", mr::to_string(r.from)}, {"replaced", peer.replaced()}});
+        }
+        loop.receive(std::span<const std::uint8_t>(buffer.data(), r.size));
+      }
+      loop.step();
+      for (const auto& f : loop.take_outgoing()) {
+        if (!peer.peer()) break;  // nobody to talk to yet: PX4 drops too
+        if (socket.send_to(f.bytes(), *peer.peer()).status == mr::IoStatus::done) {
+          ++sent;
+        } else {
+          ++send_errors;
+        }
+      }
+      const auto& c = loop.commander();
+      if (c.nav_state() != last_mode || c.armed() != last_armed) {
+        log.info("vehicle.mode", {{"mode", std::string(vdt::px4sim::name(c.nav_state()))},
+                                  {"armed", c.armed()}, {"t", loop.time()}});
+        last_mode = c.nav_state();
+        last_armed = c.armed();
+      }
+      const auto deadline =
+          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(loop.time() / config.speed));
+      if (Clock::now() > deadline + std::chrono::milliseconds(50)) {
+        ++overruns;  // the model could not keep up; time stretches rather than jumping
+      } else {
+        std::this_thread::sleep_until(deadline);
+      }
+    }
+    const auto& ps = loop.node().parser_stats();
+    const auto& nc = loop.node().counters();
+    log.info("vehicle_sim.stop",
+             {{"signal", stop.signal_number()}, {"sim_time_s", loop.time()}, {"frames_in", ps.frames},
+              {"parser_errors", ps.errors()}, {"unsigned_rejected", ps.unsigned_rejected}, {"replay", ps.replay},
+              {"bad_signature", ps.bad_signature}, {"commands", nc.commands},
+              {"setpoints_accepted", nc.setpoints_accepted}, {"setpoints_rejected", nc.setpoints_rejected},
+              {"foreign_refused", refused}, {"frames_out", sent}, {"send_errors", send_errors},
+              {"overruns", overruns}});
+    return vdt::app::kExitOk;
+  });
+}

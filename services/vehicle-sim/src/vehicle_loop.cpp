@@ -1,0 +1,68 @@
+#include "vehicle_loop.hpp"
+
+#include "vdt/vehicle/aerodb_location.hpp"
+#include "vdt/vehicle/state_layout.hpp"
+
+namespace vdt::vehicle_sim {
+
+namespace {
+
+std::unique_ptr<vehicle::Simulator> make_simulator(const VehicleSimConfig& c, const vehicle::Kp2Parameters& params) {
+  vehicle::Kp2Model model(params, vehicle::load_default_kp2_aerodb());
+  dynamics::RigidBodyState body = model.resting_on_ground(0.0);
+  body.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(c.initial_heading_rad, Eigen::Vector3d::UnitZ()));
+  const Eigen::VectorXd x0 = model.make_state(body, c.initial_soc, std::numbers::pi / 2);
+  vehicle::SimulatorOptions options;
+  if (c.wind.turbulence || c.wind.steady_ned.norm() > 0.0) options.wind = c.wind;
+  return std::make_unique<vehicle::Simulator>(std::move(model), x0, options);
+}
+
+}  // namespace
+
+VehicleLoop::VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Parameters& params,
+                         const control::ControlGains& gains, std::optional<px4sim::SigningOptions> signing)
+    : config_(config),
+      dt_(1.0 / config.physics_rate_hz),
+      sim_(make_simulator(config, params)),
+      autopilot_(px4sim::gains_with_limits(gains, config.px4), params.propulsion),
+      commander_(config.px4, autopilot_),
+      node_(commander_, std::move(signing)),
+      noise_(config.noise),
+      actuators_(config.actuator_delay_s),
+      link_(config.telemetry_latency_s) {}
+
+control::VehicleState VehicleLoop::truth() {
+  const auto x = sim_->state();
+  return control::state_from_simulation(sim_->time(), std::span<const double>(x.data(), x.size()), sim_->outputs());
+}
+
+void VehicleLoop::receive(std::span<const std::uint8_t> datagram) { node_.receive(datagram, time_s_, pending_); }
+
+void VehicleLoop::step() {
+  // The autopilot sees the truth (a perfect estimator); the ground sees the noisy telemetry.
+  const control::VehicleState s = truth();
+  actuators_.push(time_s_, commander_.update(s, dt_, time_s_));
+  if (auto in = actuators_.latest_due(time_s_)) sim_->set_inputs(*in);
+  sim_->step(dt_);
+  time_s_ += dt_;
+
+  const auto x = sim_->state();
+  const double soc = x[vehicle::layout::kPropulsion + propulsion::PropulsionSystem::kSoc];
+  const control::VehicleState now = truth();
+  const px4sim::VehicleSnapshot measured =
+      noise_.apply(px4sim::snapshot_from_state(now, soc, sim_->outputs().propulsion.battery.current_a));
+  node_.emit(time_s_, measured, pending_);
+  for (mavlink::Frame& f : pending_) link_.push(time_s_, f);
+  pending_.clear();
+}
+
+std::vector<mavlink::Frame> VehicleLoop::take_outgoing() {
+  std::vector<mavlink::Frame> out;
+  // Replies produced by receive() since the last step leave with the same latency as telemetry.
+  for (mavlink::Frame& f : pending_) link_.push(time_s_, f);
+  pending_.clear();
+  while (auto f = link_.pop_due(time_s_)) out.push_back(*f);
+  return out;
+}
+
+}  // namespace vdt::vehicle_sim

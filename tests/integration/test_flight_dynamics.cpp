@@ -1,0 +1,174 @@
+// flight-dynamics as a real process on a real bus: it publishes the twin at its state rate, flies a takeoff,
+// rejects malformed and out-of-envelope commands on the Event topic without applying them, and jumps onto a
+// re-anchor state from the D2P gateway.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+
+#include "vdt/bus/reader.hpp"
+#include "vdt/bus/writer.hpp"
+#include "vdt/testing/child_process.hpp"
+
+namespace bus = vdt::bus;
+namespace msg = vdt::msg;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+template <class Pred>
+bool eventually(Pred p, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!p()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+fs::path write_config(const std::string& extra = "") {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("fd-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "fd.yaml") << "flight_dynamics:\n  aerodb: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
+                                 << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
+                                 << "\n" << extra << "  vehicles:\n    - id: kp2-t\n      start_ned_m: [0, 0, 0]\n";
+  return dir / "fd.yaml";
+}
+
+class FlightDynamics : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = vdt::testing::test_domain_id();
+    vdt::testing::clean_shared_memory(domain_);
+    bus::ParticipantOptions o;
+    o.name = "test-operator";
+    o.domain_id = domain_;
+    participant_ = std::make_unique<bus::Participant>(o);
+    states_ = std::make_unique<bus::Reader<msg::VehicleState>>(*participant_, bus::topics::twin_state,
+                                                               [this](const msg::VehicleState& s, const bus::SampleMeta& m) {
+                                                                 if (!m.valid_data) return;
+                                                                 std::lock_guard lock(mutex_);
+                                                                 last_ = s;
+                                                                 ++count_;
+                                                               });
+    events_ = std::make_unique<bus::Reader<msg::Event>>(*participant_, bus::topics::event,
+                                                        [this](const msg::Event& e, const bus::SampleMeta& m) {
+                                                          if (!m.valid_data) return;
+                                                          std::lock_guard lock(mutex_);
+                                                          events_seen_.push_back(e);
+                                                        });
+    commands_ = std::make_unique<bus::Writer<msg::OperatorCommand>>(*participant_, bus::topics::operator_command);
+  }
+  void TearDown() override {
+    commands_.reset();
+    events_.reset();
+    states_.reset();
+    participant_.reset();
+    vdt::testing::clean_shared_memory(domain_);
+  }
+
+  msg::OperatorCommand command(msg::CommandKind kind) {
+    msg::OperatorCommand c;
+    c.vehicle_id("kp2-t");
+    c.operator_id("test");
+    c.sequence_number(++sequence_);
+    c.stamp_ns(sequence_);
+    c.kind(kind);
+    return c;
+  }
+  std::optional<msg::Event> event_for(uint32_t sequence, const std::string& code) {
+    std::lock_guard lock(mutex_);
+    for (const auto& e : events_seen_)
+      if (e.related_sequence() == sequence && code == e.code().c_str()) return e;
+    return std::nullopt;
+  }
+  msg::VehicleState last() {
+    std::lock_guard lock(mutex_);
+    return last_;
+  }
+
+  int domain_ = 0;
+  uint32_t sequence_ = 0;
+  std::mutex mutex_;
+  msg::VehicleState last_;
+  uint64_t count_ = 0;
+  std::vector<msg::Event> events_seen_;
+  std::unique_ptr<bus::Participant> participant_;
+  std::unique_ptr<bus::Reader<msg::VehicleState>> states_;
+  std::unique_ptr<bus::Reader<msg::Event>> events_;
+  std::unique_ptr<bus::Writer<msg::OperatorCommand>> commands_;
+};
+
+}  // namespace
+
+TEST_F(FlightDynamics, FliesATakeoffAndRejectsBadCommandsWithoutApplyingThem) {
+  vdt::testing::ChildProcess fd(vdt::testing::program_path("flight-dynamics"), {"--config", write_config().string()});
+  ASSERT_TRUE(eventually([&] { std::lock_guard lock(mutex_); return count_ > 0; }, 20s)) << fd.stderr_text();
+  EXPECT_EQ(std::string(last().aerodb_version().c_str()), "kp2@1.0.0");
+  EXPECT_EQ(last().source(), msg::STATE_SOURCE_TWIN);
+  ASSERT_TRUE(commands_->wait_for_readers(1, 10s));
+
+  // At rest the twin reports ~100 Hz (the state clock, whatever the control rate).
+  { std::lock_guard lock(mutex_); count_ = 0; }
+  std::this_thread::sleep_for(2s);
+  { std::lock_guard lock(mutex_); EXPECT_NEAR(static_cast<double>(count_) / 2.0, 100.0, 10.0); }
+
+  auto nan_velocity = command(msg::COMMAND_KIND_VELOCITY);
+  nan_velocity.velocity_ned_mps().x(std::numeric_limits<double>::quiet_NaN());
+  commands_->write(nan_velocity);
+  auto too_fast = command(msg::COMMAND_KIND_VELOCITY);
+  too_fast.velocity_ned_mps().x(80.0);
+  commands_->write(too_fast);
+  auto too_high = command(msg::COMMAND_KIND_TAKEOFF);
+  too_high.takeoff_altitude_m(5000.0);
+  commands_->write(too_high);
+  ASSERT_TRUE(eventually([&] { return event_for(too_high.sequence_number(), "command.rejected").has_value(); }, 10s));
+  EXPECT_NE(std::string(event_for(nan_velocity.sequence_number(), "command.rejected")->text().c_str()).find("not finite"),
+            std::string::npos);
+  EXPECT_NE(std::string(event_for(too_fast.sequence_number(), "command.rejected")->text().c_str()).find("80"),
+            std::string::npos);
+  EXPECT_FALSE(last().armed()) << "a rejected command must not be applied";
+  EXPECT_NEAR(last().position_ned_m().z(), 0.0, 0.3);
+
+  auto takeoff = command(msg::COMMAND_KIND_TAKEOFF);
+  takeoff.takeoff_altitude_m(10.0);
+  commands_->write(takeoff);
+  ASSERT_TRUE(eventually([&] { return event_for(takeoff.sequence_number(), "command.accepted").has_value(); }, 10s));
+  EXPECT_TRUE(eventually([&] { return -last().position_ned_m().z() > 9.5; }, 25s))
+      << "altitude " << -last().position_ned_m().z();
+  EXPECT_TRUE(last().armed());
+
+  // The D2P gateway moves the twin onto the aircraft.
+  bus::Writer<msg::VehicleState> reanchor(*participant_, bus::topics::twin_reanchor);
+  ASSERT_TRUE(reanchor.wait_for_readers(1, 10s));
+  msg::VehicleState aircraft = last();
+  aircraft.position_ned_m().x(5.0);
+  aircraft.position_ned_m().y(-3.0);
+  aircraft.position_ned_m().z(-12.0);
+  reanchor.write(aircraft);
+  EXPECT_TRUE(eventually([&] {
+    const auto p = last().position_ned_m();
+    return std::hypot(p.x() - 5.0, p.y() + 3.0) < 0.5 && std::abs(p.z() + 12.0) < 0.5;
+  }, 10s));
+
+  fd.signal(SIGTERM);
+  EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
+}
+
+TEST(FlightDynamicsConfig, BadConfigurationIsRejected) {
+  const fs::path cfg = fs::path(::testing::TempDir()) / "fd-bad.yaml";
+  std::ofstream(cfg) << "flight_dynamics:\n  aerodb: x.json\n  state_rate_hz: 5000\n  vehicles: []\n";
+  auto r = vdt::testing::run_program(vdt::testing::program_path("flight-dynamics"), {"--config", cfg.string()});
+  EXPECT_EQ(r.exit_code, 78);
+  EXPECT_NE(r.err.find("flight_dynamics.state_rate_hz"), std::string::npos) << r.err;
+  std::ofstream(cfg) << "flight_dynamics:\n  aerodb: x.json\n  vehicles: []\n";
+  r = vdt::testing::run_program(vdt::testing::program_path("flight-dynamics"), {"--config", cfg.string()});
+  EXPECT_EQ(r.exit_code, 78);
+  EXPECT_NE(r.err.find("at least one vehicle"), std::string::npos) << r.err;
+}

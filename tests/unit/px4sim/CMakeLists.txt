@@ -1,0 +1,5 @@
+# vdt::px4sim: PX4's MAVLink-visible behaviour with a scripted autopilot and a fake clock (no sockets).
+vdt_add_test(test_px4sim_commands SOURCES test_px4sim_commands.cpp DEPS vdt::px4sim)
+vdt_add_test(test_px4sim_offboard SOURCES test_px4sim_offboard.cpp DEPS vdt::px4sim)
+vdt_add_test(test_px4sim_signing SOURCES test_px4sim_signing.cpp DEPS vdt::px4sim)
+vdt_add_test(test_px4sim_parts SOURCES test_px4sim_parts.cpp DEPS vdt::px4sim)

@@ -1,0 +1,3 @@
+# The vdt tool's pure parts (no terminal, no bus).
+vdt_add_test(test_vdt_fly_keys SOURCES test_vdt_fly_keys.cpp ${PROJECT_SOURCE_DIR}/services/vdt/src/fly_keys.cpp DEPS vdt::msg)
+target_include_directories(test_vdt_fly_keys PRIVATE ${PROJECT_SOURCE_DIR}/services/vdt/src)

@@ -2,7 +2,7 @@
 flight_dynamics:
   mode: realtime            # or lockstep: as fast as possible (tests, batch runs)
   state_rate_hz: 100
-  control_rate_hz: 250
+  control_rate_hz: 500      # a multiple of state_rate_hz: states leave on an even grid
   aerodb: ../build/data/kp2_aerodb.json
   gains: control/kp2_gains.yaml
   envelope:

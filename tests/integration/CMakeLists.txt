@@ -33,3 +33,10 @@ add_dependencies(test_vehicle_sim vehicle-sim kp2_aerodb)
 vdt_add_test(test_flight_dynamics SOURCES test_flight_dynamics.cpp
   DEPS vdt::bus vdt::test_support LABELS integration TIMEOUT 180)
 add_dependencies(test_flight_dynamics flight-dynamics kp2_aerodb)
+
+# d2p-gateway as a real process: the test plays the twin (VehicleState 100 Hz, ServiceHealth) on its DDS domain
+# and a scripted PX4 on a loopback UDP socket whose kernel-chosen port goes into a temporary config.
+vdt_add_test(test_d2p_gateway SOURCES test_d2p_gateway.cpp
+  DEPS vdt::bus vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 180)
+add_dependencies(test_d2p_gateway d2p-gateway)
+

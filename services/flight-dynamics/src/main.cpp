@@ -26,7 +26,7 @@ namespace msg = vdt::msg;
 struct Config {
   bool lockstep = false;
   double state_rate_hz = 100.0;
-  double control_rate_hz = 250.0;
+  double control_rate_hz = 500.0;  // a multiple of the 100 Hz state rate, so states leave on a 10 ms grid
   double duration_s = 0.0;  // 0: until stopped
   std::filesystem::path aerodb;
   std::optional<std::filesystem::path> gains;

@@ -1,0 +1,165 @@
+#pragma once
+
+// One twin coupled to one aircraft: the D2P bridge's logic without DDS and without sockets. The owner feeds
+// it twin states, the twin's health, engagement requests and the datagrams from the aircraft, calls tick()
+// at the stream rate, and carries out what it asks through a BridgeOutput (datagrams to send, records to
+// publish). Time is always passed in, so tests drive it with a fake clock and a scripted aircraft.
+//
+// Engagement follows PX4's order: setpoints stream for at least `pre_stream` at the stream rate, then
+// DO_SET_MODE Offboard (done when the ACK is ACCEPTED and the HEARTBEAT shows OFFBOARD), then
+// COMPONENT_ARM_DISARM (done when ACCEPTED and the HEARTBEAT shows armed), then ENGAGED. Take-off is the
+// twin's: PX4 takes off in Offboard when the setpoint points up.
+//
+// Safety: whenever setpoints flow, each tick checks that the newest twin state is younger than the stale
+// threshold and that the twin is healthy; if not, nothing is sent, the aircraft is commanded to Hold and the
+// bridge is HOLDING until an explicit ENGAGE.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "vdt/d2p/command_client.hpp"
+#include "vdt/d2p/link_monitor.hpp"
+#include "vdt/d2p/setpoint_shaper.hpp"
+#include "vdt/d2p/telemetry.hpp"
+#include "vdt/d2p/types.hpp"
+#include "vdt/mavlink/parser.hpp"
+#include "vdt/mavlink/px4_mode.hpp"
+#include "vdt/mavlink/sender.hpp"
+
+namespace vdt::d2p {
+
+enum class DisengageAction : std::uint8_t { hold, land };
+enum class EngagementRequest : std::uint8_t { engage, disengage_hold, disengage_land };
+enum class EventSeverity : std::uint8_t { info, warning, error, critical };
+
+struct BridgeConfig {
+  std::string vehicle_id = "kp2-1";
+  std::uint8_t own_system = 255;  // the gateway's MAVLink identity (a GCS)
+  std::uint8_t own_component = 190;
+  std::uint8_t aircraft_system = 1;
+  std::uint8_t aircraft_component = 1;
+  double stream_rate_hz = 30.0;
+  std::uint16_t type_mask = masks::position_velocity_yaw;
+  FirmwareLimits limits;
+  std::chrono::nanoseconds stale_threshold = std::chrono::milliseconds(300);
+  std::chrono::nanoseconds telemetry_timeout = std::chrono::milliseconds(1500);
+  std::chrono::nanoseconds pre_stream = std::chrono::seconds(1);
+  // After an ACCEPTED mode or arm command, how long the HEARTBEAT may take to show it.
+  std::chrono::nanoseconds confirm_timeout = std::chrono::seconds(3);
+  // ENGAGED but the HEARTBEAT shows the aircraft out of Offboard or disarmed this long: the engagement is lost.
+  std::chrono::nanoseconds engagement_loss_grace = std::chrono::seconds(3);
+  CommandPolicy commands;
+  bool auto_engage = false;       // engage once, as soon as twin and aircraft are ready
+  bool require_twin_health = true;
+
+  void validate() const;  // throws D2pError naming the parameter
+};
+
+// What the bridge asks its owner to do. Called synchronously from the bridge's entry points.
+class BridgeOutput {
+ public:
+  virtual ~BridgeOutput() = default;
+  virtual void send(const mavlink::Frame& frame) = 0;  // one datagram to the aircraft
+  // A setpoint datagram was just handed to send(); `sequence` counts setpoints of this bridge.
+  virtual void setpoint_sent(const Setpoint& sp, std::uint32_t sequence, const Instant& at) = 0;
+  virtual void aircraft_state(const AircraftState& state) = 0;  // telemetry changed the aircraft's state
+  virtual void reanchor(const AircraftState& state) = 0;        // the twin should jump to this state
+  virtual void event(EventSeverity severity, const std::string& code, const std::string& text) = 0;
+};
+
+// The numbers of vdt::msg::LinkStatus.
+struct LinkReport {
+  bool link_up = false;
+  EngagementState engagement = EngagementState::disengaged;
+  std::uint32_t aircraft_custom_mode = 0;
+  bool aircraft_armed = false;
+  double setpoint_rate_hz = 0.0;
+  std::uint64_t setpoints_sent = 0;
+  std::uint64_t setpoints_withheld = 0;
+  double telemetry_loss_ratio = 0.0;
+  double round_trip_time_s = -1.0;  // -1 until a TIMESYNC answer came back
+  double twin_state_age_s = 0.0;    // of the newest twin state when the last setpoint was made
+  double sync_position_error_m = 0.0;
+  double sync_velocity_error_mps = 0.0;
+  std::uint64_t mavlink_errors = 0;
+  std::uint64_t commands_sent = 0;
+};
+
+class Bridge {
+ public:
+  // Throws D2pError for a bad configuration. `signer` signs every outgoing frame; `verifier` checks incoming.
+  explicit Bridge(BridgeConfig config, const Instant& start, std::optional<mavlink::Signer> signer = std::nullopt,
+                  std::optional<mavlink::SignatureVerifier> verifier = std::nullopt);
+
+  void on_twin_state(const TwinSample& twin, const Instant& now);
+  // The twin's health changed; an unhealthy twin stops the flow at once (not at the next tick).
+  void on_twin_health(bool healthy, const std::string& detail, const Instant& now, BridgeOutput& out);
+  void on_request(EngagementRequest request, const Instant& now, BridgeOutput& out);
+  void on_datagram(std::span<const std::uint8_t> datagram, const Instant& now, BridgeOutput& out);
+  // At the stream rate: safety check, one setpoint, engagement progress, command retries, heartbeat, TIMESYNC.
+  void tick(const Instant& now, BridgeOutput& out);
+
+  [[nodiscard]] LinkReport report(const Instant& now);
+  [[nodiscard]] EngagementState engagement() const noexcept { return state_; }
+  [[nodiscard]] const AircraftState& aircraft() const noexcept { return telemetry_.state(); }
+  [[nodiscard]] const BridgeConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const Eigen::Vector3d& frame_offset() const noexcept { return offset_; }
+  [[nodiscard]] std::optional<TwinSample> newest_twin() const { return twin_; }
+
+ private:
+  [[nodiscard]] bool streaming_state() const noexcept;
+  [[nodiscard]] std::optional<std::string> twin_problem(const Instant& now) const;
+  [[nodiscard]] std::optional<std::string> engage_problem(const Instant& now) const;
+  [[nodiscard]] std::chrono::nanoseconds twin_age(const Instant& now) const;
+  void set_state(EngagementState s, const Instant& now, BridgeOutput& out, const std::string& why);
+  void engage(const Instant& now, BridgeOutput& out);
+  void safety_stop(const std::string& reason, const Instant& now, BridgeOutput& out);
+  void fail_engagement(const std::string& reason, const Instant& now, BridgeOutput& out);
+  void command_mode(const mavlink::Px4Mode& mode, const Instant& now, BridgeOutput& out);
+  void command_arm(const Instant& now, BridgeOutput& out);
+  void flush_commands(const Instant& now, BridgeOutput& out);
+  void stream_setpoint(const Instant& now, BridgeOutput& out);
+  void advance(const Instant& now, BridgeOutput& out);
+  void handle_outcome(const CommandOutcome& o, const Instant& now, BridgeOutput& out);
+  void handle_frame(const mavlink::Frame& frame, const Instant& now, BridgeOutput& out);
+  void periodic(const Instant& now, BridgeOutput& out);
+  template <class M>
+  void send(const M& msg, BridgeOutput& out);
+  [[nodiscard]] std::uint32_t boot_ms(const Instant& now) const;
+
+  BridgeConfig config_;
+  SetpointShaper shaper_;
+  CommandClient commands_;
+  LinkMonitor monitor_;
+  TelemetryDecoder telemetry_;
+  mavlink::Sender sender_;
+  mavlink::StreamParser parser_;
+  mavlink::Frame frame_;  // reused for every encode
+  Instant start_;
+
+  EngagementState state_ = EngagementState::disengaged;
+  std::optional<TwinSample> twin_;
+  SteadyClock::time_point twin_received_{};
+  bool twin_healthy_ = false;
+  std::string twin_health_detail_ = "no health report from the twin yet";
+  bool auto_engaged_ = false;
+
+  Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();
+  SteadyClock::time_point stream_start_{};
+  std::uint64_t streamed_since_start_ = 0;
+  bool ack_accepted_ = false;
+  SteadyClock::time_point confirm_deadline_{};
+  std::optional<SteadyClock::time_point> engagement_lost_since_;
+
+  std::uint32_t setpoint_sequence_ = 0;
+  std::uint64_t setpoints_sent_ = 0;
+  std::uint64_t setpoints_withheld_ = 0;
+  double last_twin_age_s_ = 0.0;
+  SteadyClock::time_point next_heartbeat_{};
+  SteadyClock::time_point next_timesync_{};
+};
+
+}  // namespace vdt::d2p

@@ -1,0 +1,360 @@
+#include "vdt/d2p_gateway/gateway.hpp"
+
+#include <poll.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "messages.hpp"
+#include "vdt/bus/reader.hpp"
+#include "vdt/bus/writer.hpp"
+#include "vdt/mavlink_router/error.hpp"
+#include "vdt/mavlink_router/udp_socket.hpp"
+
+namespace vdt::d2p_gateway {
+namespace {
+
+using d2p::EngagementState;
+using Steady = std::chrono::steady_clock;
+
+d2p::Instant clock_now() {
+  return {Steady::now(), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count()};
+}
+
+bool flowing(EngagementState s) {
+  return s == EngagementState::streaming || s == EngagementState::switching_offboard ||
+         s == EngagementState::arming || s == EngagementState::taking_off || s == EngagementState::engaged;
+}
+
+// 64 hex digits, in a file only this service may read (the key flies the aircraft).
+mavlink::SigningKey read_key(const std::filesystem::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) throw std::runtime_error(file.string() + ": cannot read the signing key file");
+  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    throw std::runtime_error(file.string() + ": the signing key file must be readable by its owner only (chmod 600)");
+  }
+  std::ifstream in(file);
+  std::string hex;
+  in >> hex;
+  try {
+    return mavlink::SigningKey::from_hex(hex);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+}
+
+struct EventRecord {
+  d2p::EventSeverity severity;
+  std::string code;
+  std::string text;
+};
+
+}  // namespace
+
+struct Gateway::Impl {
+  struct Channel {
+    Channel(const VehicleEndpoint& e, const GatewayConfig& config, const std::optional<mavlink::SigningKey>& key)
+        : endpoint(e),
+          endpoint_text("udp:" + mavlink_router::to_string(e.aircraft)),
+          socket(config.allow_remote ? mavlink_router::Ipv4Address{0, 0} : mavlink_router::loopback(0)),
+          bridge(config.bridge_for(e), clock_now(),
+                 key ? std::optional<mavlink::Signer>(mavlink::Signer(*key, 0)) : std::nullopt,
+                 key ? std::optional<mavlink::SignatureVerifier>(mavlink::SignatureVerifier(*key)) : std::nullopt) {}
+
+    VehicleEndpoint endpoint;
+    std::string endpoint_text;
+    mavlink_router::UdpSocket socket;
+    std::mutex mutex;
+    d2p::Bridge bridge;
+    std::uint32_t physical_sequence = 0;
+    std::uint32_t reanchor_sequence = 0;
+    // LinkStatus on change: the fields an operator reacts to.
+    std::tuple<EngagementState, bool, bool, std::uint32_t> last_key{EngagementState::disengaged, false, false, 0};
+    bool published_once = false;
+    Steady::time_point next_status{};
+  };
+
+  // Everything a bridge call asks for; the datagrams leave at once, the bus records after the lock is released.
+  struct Output final : d2p::BridgeOutput {
+    Output(Impl& i, Channel& c) : impl(i), ch(c) {}
+    void send(const mavlink::Frame& frame) override {
+      const auto r = ch.socket.send_to(frame.bytes(), ch.endpoint.aircraft);
+      if (r.status != mavlink_router::IoStatus::done) impl.send_failures.fetch_add(1, std::memory_order_relaxed);
+    }
+    void setpoint_sent(const d2p::Setpoint& sp, std::uint32_t sequence, const d2p::Instant& at) override {
+      setpoints.push_back(control_setpoint(ch.endpoint.vehicle_id, sp, sequence, at.wall_ns));
+    }
+    void aircraft_state(const d2p::AircraftState& s) override { physical = s; }
+    void reanchor(const d2p::AircraftState& s) override { reanchors.push_back(s); }
+    void event(d2p::EventSeverity severity, const std::string& code, const std::string& text) override {
+      events.push_back({severity, code, text});
+    }
+
+    // Called without the channel lock held.
+    void publish() {
+      for (const auto& c : setpoints) impl.setpoint_writer.write(c);
+      if (physical) {
+        impl.physical_writer.write(vehicle_state(ch.endpoint.vehicle_id, *physical, physical_sequence, msg::STATE_SOURCE_PHYSICAL));
+      }
+      for (const auto& a : reanchors) {
+        impl.reanchor_writer.write(vehicle_state(ch.endpoint.vehicle_id, a, reanchor_sequence++, msg::STATE_SOURCE_PHYSICAL));
+      }
+      for (const auto& e : events) {
+        impl.hooks.log(ch.endpoint.vehicle_id + " " + e.code + ": " + e.text);
+        impl.hooks.event(e.severity, e.code, e.text, ch.endpoint.vehicle_id);
+      }
+    }
+
+    Impl& impl;
+    Channel& ch;
+    std::vector<msg::ControlSetpoint> setpoints;
+    std::optional<d2p::AircraftState> physical;
+    std::uint32_t physical_sequence = 0;
+    std::vector<d2p::AircraftState> reanchors;
+    std::uint32_t reanchor_sequence = 0;
+    std::vector<EventRecord> events;
+  };
+
+  // Runs f(bridge, out) under the channel's lock, then publishes what it produced.
+  template <class F>
+  void with(Channel& ch, F&& f) {
+    Output out(*this, ch);
+    {
+      std::lock_guard lock(ch.mutex);
+      f(ch.bridge, out);
+      if (out.physical) out.physical_sequence = ch.physical_sequence++;
+      if (!out.reanchors.empty()) {
+        out.reanchor_sequence = ch.reanchor_sequence;
+        ch.reanchor_sequence += static_cast<std::uint32_t>(out.reanchors.size());
+      }
+    }
+    out.publish();
+  }
+
+  Impl(bus::Participant& p, GatewayConfig cfg, GatewayHooks hk)
+      : config(std::move(cfg)),
+        hooks(std::move(hk)),
+        key(config.signing_key_file ? std::optional(read_key(*config.signing_key_file)) : std::nullopt),
+        physical_writer(p, bus::topics::physical_state),
+        reanchor_writer(p, bus::topics::twin_reanchor),
+        setpoint_writer(p, bus::topics::control_setpoint),
+        status_writer(p, bus::topics::link_status) {
+    for (const auto& v : config.vehicles) {
+      channels.push_back(std::make_unique<Channel>(v, config, key));
+      index.emplace(v.vehicle_id, channels.back().get());
+    }
+    twin_reader.emplace(p, bus::topics::twin_state, [this](const msg::VehicleState& s, const bus::SampleMeta& m) {
+      if (!m.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
+      const auto it = index.find(std::string(s.vehicle_id().c_str()));
+      if (it == index.end()) return;
+      const d2p::TwinSample t = twin_sample(s);
+      std::lock_guard lock(it->second->mutex);
+      it->second->bridge.on_twin_state(t, clock_now());
+    });
+    command_reader.emplace(p, bus::topics::engagement_command, [this](const msg::EngagementCommand& c, const bus::SampleMeta& m) {
+      if (!m.valid_data) return;
+      const auto it = index.find(std::string(c.vehicle_id().c_str()));
+      if (it == index.end()) return;
+      const d2p::EngagementRequest r = c.action() == msg::ENGAGEMENT_ACTION_ENGAGE ? d2p::EngagementRequest::engage
+                                       : c.action() == msg::ENGAGEMENT_ACTION_DISENGAGE_LAND
+                                           ? d2p::EngagementRequest::disengage_land
+                                           : d2p::EngagementRequest::disengage_hold;
+      hooks.log(it->first + " engagement command " + std::to_string(static_cast<int>(c.action())) + " from " +
+                std::string(c.operator_id().c_str()));
+      with(*it->second, [&](d2p::Bridge& b, Output& out) { b.on_request(r, clock_now(), out); });
+    });
+    health_reader.emplace(
+        p, bus::topics::service_health,
+        [this](const msg::ServiceHealth& h, const bus::SampleMeta& m) { on_health(h, m); },
+        [this](std::uint64_t publisher) { on_health_lost(publisher, "writer lost (process dead or cut off)"); });
+  }
+
+  void on_health(const msg::ServiceHealth& h, const bus::SampleMeta& m) {
+    if (!m.valid_data) {
+      // Disposed (a clean stop) or no writers left: the twin is gone either way.
+      on_health_lost(m.publisher_id, "stopped");
+      return;
+    }
+    if (std::string(h.service().c_str()) != config.twin_service) return;
+    {
+      std::lock_guard lock(health_mutex);
+      auto& e = twin_instances[m.publisher_id];
+      e.running = h.state() == msg::SERVICE_STATE_RUNNING;
+      e.detail = std::string(h.instance_id().c_str()) + " state " + std::to_string(static_cast<int>(h.state())) +
+                 (std::string(h.detail().c_str()).empty() ? "" : ": " + std::string(h.detail().c_str()));
+    }
+    apply_health({});
+  }
+
+  void on_health_lost(std::uint64_t publisher, const std::string& why) {
+    std::string lost;
+    {
+      std::lock_guard lock(health_mutex);
+      if (twin_instances.erase(publisher) == 0) return;  // not a twin's health
+      lost = config.twin_service + " " + why;
+    }
+    apply_health(lost);
+  }
+
+  // The twin is healthy while every known instance of it reports RUNNING. A lost instance stops the flow
+  // first, even if another remains, because it may have been the one flying this vehicle; the remaining ones
+  // then count for a later explicit ENGAGE.
+  void apply_health(const std::string& lost) {
+    bool healthy = true;
+    std::string detail;
+    {
+      std::lock_guard lock(health_mutex);
+      if (twin_instances.empty()) {
+        healthy = false;
+        detail = "no " + config.twin_service + " reports its health";
+      }
+      for (const auto& [id, e] : twin_instances) {
+        if (!e.running) {
+          healthy = false;
+          detail = e.detail;
+        }
+      }
+    }
+    for (auto& ch : channels) {
+      with(*ch, [&](d2p::Bridge& b, Output& out) {
+        if (!lost.empty()) b.on_twin_health(false, lost, clock_now(), out);
+        b.on_twin_health(healthy, detail, clock_now(), out);
+      });
+    }
+  }
+
+  void tick_all() {
+    for (auto& ch : channels) {
+      with(*ch, [&](d2p::Bridge& b, Output& out) { b.tick(clock_now(), out); });
+      publish_status(*ch, false);
+    }
+  }
+
+  void publish_status(Channel& ch, bool force) {
+    const d2p::Instant now = clock_now();
+    std::optional<msg::LinkStatus> s;
+    {
+      std::lock_guard lock(ch.mutex);
+      const auto status_key = std::make_tuple(ch.bridge.engagement(), ch.bridge.report(now).link_up,
+                                       ch.bridge.aircraft().armed, ch.bridge.aircraft().custom_mode);
+      if (force || !ch.published_once || status_key != ch.last_key || now.steady >= ch.next_status) {
+        s = link_status(ch.endpoint.vehicle_id, ch.endpoint_text, ch.bridge.report(now), now.wall_ns);
+        ch.last_key = status_key;
+        ch.published_once = true;
+        ch.next_status = now.steady + std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config.link_status_rate_hz));
+      }
+    }
+    if (s) status_writer.write(*s);
+  }
+
+  void receive_loop(std::stop_token stop) {
+    std::vector<pollfd> fds;
+    for (auto& ch : channels) fds.push_back({ch->socket.fd(), POLLIN, 0});
+    std::vector<std::uint8_t> buffer(65536);
+    while (!stop.stop_requested()) {
+      for (auto& f : fds) f.revents = 0;
+      const int n = ::poll(fds.data(), fds.size(), 50);
+      if (n <= 0) continue;
+      for (std::size_t i = 0; i < fds.size(); ++i) {
+        if ((fds[i].revents & POLLIN) == 0) continue;
+        Channel& ch = *channels[i];
+        for (int burst = 0; burst < 64; ++burst) {
+          const auto r = ch.socket.receive(buffer);
+          if (r.status != mavlink_router::IoStatus::done) break;
+          // Only the aircraft's address counts: a stray sender must not feed telemetry or ACKs.
+          if (r.from != ch.endpoint.aircraft && !(config.allow_remote && r.from.port == ch.endpoint.aircraft.port)) continue;
+          with(ch, [&](d2p::Bridge& b, Output& out) {
+            b.on_datagram(std::span<const std::uint8_t>(buffer.data(), r.size), clock_now(), out);
+          });
+        }
+      }
+    }
+  }
+
+  GatewayConfig config;
+  GatewayHooks hooks;
+  std::optional<mavlink::SigningKey> key;
+  std::atomic<std::uint64_t> send_failures{0};
+  std::atomic<std::uint64_t> ticks{0};
+  std::atomic<std::uint64_t> overruns{0};
+  bus::Writer<msg::VehicleState> physical_writer;
+  bus::Writer<msg::VehicleState> reanchor_writer;
+  bus::Writer<msg::ControlSetpoint> setpoint_writer;
+  bus::Writer<msg::LinkStatus> status_writer;
+  std::vector<std::unique_ptr<Channel>> channels;
+  std::map<std::string, Channel*, std::less<>> index;
+  struct Instance {
+    bool running = false;
+    std::string detail;
+  };
+  std::mutex health_mutex;
+  std::map<std::uint64_t, Instance> twin_instances;
+  // Readers last: destroyed first, so no callback runs on a half-destroyed gateway.
+  std::optional<bus::Reader<msg::VehicleState>> twin_reader;
+  std::optional<bus::Reader<msg::EngagementCommand>> command_reader;
+  std::optional<bus::Reader<msg::ServiceHealth>> health_reader;
+};
+
+Gateway::Gateway(bus::Participant& participant, GatewayConfig config, GatewayHooks hooks)
+    : impl_(std::make_unique<Impl>(participant, std::move(config), std::move(hooks))) {}
+
+Gateway::~Gateway() = default;
+
+std::string Gateway::local_endpoint(std::size_t i) const {
+  return mavlink_router::to_string(impl_->channels.at(i)->socket.local_address());
+}
+
+GatewayStats Gateway::stats() const {
+  return {impl_->ticks.load(), impl_->overruns.load(), impl_->send_failures.load()};
+}
+
+void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
+  Impl& im = *impl_;
+  std::jthread receiver([&im](std::stop_token s) { im.receive_loop(s); });
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / im.config.bridge.stream_rate_hz));
+  // Absolute deadlines t0 + k * period: a late tick does not shift the ones after it.
+  auto next = Steady::now();
+  while (!stop.stop_requested()) {
+    im.tick_all();
+    im.ticks.fetch_add(1, std::memory_order_relaxed);
+    next += period;
+    const auto now = Steady::now();
+    if (now > next + period) {
+      // More than a period behind (the machine stalled): skip the missed ticks instead of bursting them.
+      im.overruns.fetch_add(1, std::memory_order_relaxed);
+      next = now;
+    }
+    std::this_thread::sleep_until(next);
+  }
+
+  // Let go of every aircraft that still follows its twin, with the configured action.
+  const d2p::EngagementRequest action = im.config.disengage_action == d2p::DisengageAction::land
+                                            ? d2p::EngagementRequest::disengage_land
+                                            : d2p::EngagementRequest::disengage_hold;
+  for (auto& ch : im.channels) {
+    im.with(*ch, [&](d2p::Bridge& b, Impl::Output& out) {
+      if (flowing(b.engagement())) b.on_request(action, clock_now(), out);
+    });
+  }
+  const auto end = Steady::now() + drain;
+  for (;;) {
+    bool busy = false;
+    for (auto& ch : im.channels) {
+      std::lock_guard lock(ch->mutex);
+      busy = busy || ch->bridge.engagement() == EngagementState::disengaging;
+    }
+    if (!busy || Steady::now() >= end) break;
+    im.tick_all();
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  for (auto& ch : im.channels) im.publish_status(*ch, true);
+}
+
+}  // namespace vdt::d2p_gateway

@@ -1,26 +1,45 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, starts the services of a launch file, shows them live on
-# the bus (vdt list, then vdt health once a second), and stops them all cleanly.
-#   deploy/run.sh [--launch FILE] [--duration SECONDS]   (default config/launch/default.launch, 15 s; 0 = until Ctrl-C)
+# The main job: installs what is missing, builds, and runs the tele-operation scenario end to end (vdt-scenario:
+# every part as its own process, engage, the operator's square, land, clean stop, report), then prints where the
+# report is. With --launch it instead starts the services of a launch file and shows them live on the bus.
+#   deploy/run.sh [--scenario FILE]                      (default config/scenarios/square.yaml)
+#   deploy/run.sh --launch FILE [--duration SECONDS]     (e.g. config/launch/default.launch, 15 s; 0 = until Ctrl-C)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${VDT_BUILD_DIR:-$root/build}"
-launch="$root/config/launch/default.launch"
+launch=""
+scenario="$root/config/scenarios/square.yaml"
 duration=15
 while [ $# -gt 0 ]; do
   case "$1" in
     --launch) launch="$2"; shift 2 ;;
+    --scenario) scenario="$2"; shift 2 ;;
     --duration) duration="$2"; shift 2 ;;
-    -h|--help) sed -n '2,4p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown argument '$1' (see --help)" >&2; exit 64 ;;
   esac
 done
-[ -f "$launch" ] || { echo "run.sh: launch file $launch does not exist" >&2; exit 66; }
+if [ -n "$launch" ]; then
+  [ -f "$launch" ] || { echo "run.sh: launch file $launch does not exist" >&2; exit 66; }
+else
+  [ -f "$scenario" ] || { echo "run.sh: scenario file $scenario does not exist" >&2; exit 66; }
+fi
 
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
 
 export VDT_DOMAIN_ID="${VDT_DOMAIN_ID:-0}"
+if [ -z "$launch" ]; then
+  # The scenario starts, watches and stops every part itself; its exit status is the job's.
+  cd "$root"
+  run_dir="$root/runs/scenario-$(date +%Y%m%d-%H%M%S)"
+  status=0
+  "$build/bin/vdt-scenario" --config "$scenario" --output-dir "$run_dir" || status=$?
+  echo
+  echo "run: scenario report: $run_dir/scenario_summary.md (JSON: scenario_summary.json, plots: $run_dir/report/)"
+  [ -f "$run_dir/scenario_summary.md" ] && cat "$run_dir/scenario_summary.md"
+  exit $status
+fi
 logs="$root/runs/$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$logs"
 pids=()

@@ -1,0 +1,108 @@
+#include "metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vdt::scenario {
+
+void Metrics::add_twin(const StateSample& s) {
+  std::lock_guard lock(mutex_);
+  twin_.push_back(s);
+}
+void Metrics::add_physical(const StateSample& s) {
+  std::lock_guard lock(mutex_);
+  physical_.push_back(s);
+}
+void Metrics::add_setpoint(const SetpointSample& s) {
+  std::lock_guard lock(mutex_);
+  setpoints_.push_back(s);
+}
+void Metrics::set_window(int64_t begin_ns, int64_t end_ns) {
+  std::lock_guard lock(mutex_);
+  begin_ns_ = begin_ns;
+  end_ns_ = end_ns;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+namespace {
+double norm3(const double* a, const double* b, double t, const double* c) {
+  // |a + t (b - a) - c|
+  double s = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = a[i] + t * (b[i] - a[i]) - c[i];
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+double or_null(double x) { return std::isfinite(x) ? x : -1.0; }
+}  // namespace
+
+nlohmann::json Metrics::summary() const {
+  std::lock_guard lock(mutex_);
+  nlohmann::json j;
+  const double window_s = static_cast<double>(end_ns_ - begin_ns_) * 1e-9;
+  j["engaged_window_s"] = window_s;
+  std::vector<double> latency_ms;
+  std::vector<int64_t> stamps;
+  for (const auto& s : setpoints_)
+    if (s.stamp_ns >= begin_ns_ && s.stamp_ns <= end_ns_) {
+      stamps.push_back(s.stamp_ns);
+      latency_ms.push_back(static_cast<double>(s.stamp_ns - s.twin_stamp_ns) * 1e-6);
+    }
+  std::sort(stamps.begin(), stamps.end());
+  j["setpoints"] = stamps.size();
+  j["setpoint_rate_hz"] = window_s > 0 ? static_cast<double>(stamps.size()) / window_s : 0.0;
+  // Per whole second of the window: the rate the aircraft saw second by second.
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (int64_t t = begin_ns_; t + 1'000'000'000 <= end_ns_; t += 1'000'000'000) {
+    const auto n = std::lower_bound(stamps.begin(), stamps.end(), t + 1'000'000'000) -
+                   std::lower_bound(stamps.begin(), stamps.end(), t);
+    lo = std::min(lo, static_cast<double>(n));
+    hi = std::max(hi, static_cast<double>(n));
+  }
+  j["setpoint_rate_min_1s_hz"] = or_null(lo);
+  j["setpoint_rate_max_1s_hz"] = hi;
+  j["twin_to_setpoint_latency_ms"] = {{"p50", or_null(percentile(latency_ms, 0.5))},
+                                      {"p95", or_null(percentile(latency_ms, 0.95))},
+                                      {"p99", or_null(percentile(latency_ms, 0.99))},
+                                      {"max", or_null(percentile(latency_ms, 1.0))}};
+  // Synchronization: each physical sample against the twin interpolated to its stamp.
+  auto twin = twin_;
+  std::sort(twin.begin(), twin.end(), [](auto& a, auto& b) { return a.stamp_ns < b.stamp_ns; });
+  double sp = 0, sv = 0, mp = 0, mv = 0;
+  size_t n = 0;
+  for (const auto& ph : physical_) {
+    if (ph.stamp_ns < begin_ns_ || ph.stamp_ns > end_ns_) continue;
+    auto it = std::lower_bound(twin.begin(), twin.end(), ph.stamp_ns,
+                               [](const StateSample& s, int64_t t) { return s.stamp_ns < t; });
+    if (it == twin.begin() || it == twin.end()) continue;
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    if (b.stamp_ns - a.stamp_ns > 200'000'000) continue;  // a gap in the twin: nothing to align with
+    const double t = static_cast<double>(ph.stamp_ns - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
+    const double ep = norm3(a.p, b.p, t, ph.p), ev = norm3(a.v, b.v, t, ph.v);
+    sp += ep * ep;
+    sv += ev * ev;
+    mp = std::max(mp, ep);
+    mv = std::max(mv, ev);
+    ++n;
+  }
+  j["sync_samples"] = n;
+  j["sync_position_error_m"] = {{"rms", n ? std::sqrt(sp / static_cast<double>(n)) : -1.0}, {"max", n ? mp : -1.0}};
+  j["sync_velocity_error_mps"] = {{"rms", n ? std::sqrt(sv / static_cast<double>(n)) : -1.0},
+                                  {"max", n ? mv : -1.0}};
+  j["twin_states"] = twin_.size();
+  j["physical_states"] = physical_.size();
+  return j;
+}
+
+}  // namespace vdt::scenario

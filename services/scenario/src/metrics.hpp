@@ -1,0 +1,45 @@
+// What the scenario measures while it runs, from the bus: twin and physical VehicleStates, ControlSetpoints, and
+// the engaged window. Thread-safe: the bus callbacks add, the main thread reads the summary.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace vdt::scenario {
+
+struct StateSample {
+  int64_t stamp_ns;
+  double p[3];
+  double v[3];
+};
+
+struct SetpointSample {
+  int64_t stamp_ns;
+  int64_t twin_stamp_ns;
+};
+
+class Metrics {
+ public:
+  void add_twin(const StateSample& s);
+  void add_physical(const StateSample& s);
+  void add_setpoint(const SetpointSample& s);
+  void set_window(int64_t begin_ns, int64_t end_ns);
+
+  // Over the engaged window: setpoint rate (mean and the lowest/highest whole second), latency percentiles
+  // twin stamp -> setpoint, and RMS / maximum |twin - aircraft| of position and velocity with the twin
+  // linearly interpolated to each physical stamp.
+  nlohmann::json summary() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<StateSample> twin_, physical_;
+  std::vector<SetpointSample> setpoints_;
+  int64_t begin_ns_ = 0, end_ns_ = 0;
+};
+
+double percentile(std::vector<double> values, double q);  // q in [0, 1]; NaN when empty
+
+}  // namespace vdt::scenario

@@ -1,0 +1,44 @@
+#include "scenario_config.hpp"
+
+namespace vdt::scenario {
+
+ScenarioConfig read_scenario(const config::Node& root) {
+  ScenarioConfig c;
+  auto s = root.child("scenario");
+  c.vehicle_id = s.get<std::string>("vehicle_id");
+  if (c.vehicle_id.empty() || c.vehicle_id.size() > 32) s.child("vehicle_id").fail("1 to 32 characters");
+  c.operator_id = s.get<std::string>("operator_id", c.operator_id);
+  auto svc = s.child("services");
+  c.vehicle_sim_config = svc.get_path("vehicle_sim");
+  c.aerodb_config = svc.get_path("aerodb_service");
+  c.flight_dynamics_config = svc.get_path("flight_dynamics");
+  c.gateway_config = svc.get_path("d2p_gateway");
+  c.recorder_config = svc.get_path("recorder");
+  c.aircraft_port = static_cast<int>(s.get_in("aircraft_port", 0, 65535, c.aircraft_port));
+  if (auto t = s.find("timing")) {
+    c.health_timeout_s = t->get_in("health_timeout_s", 1, 600, c.health_timeout_s);
+    c.engage_timeout_s = t->get_in("engage_timeout_s", 1, 600, c.engage_timeout_s);
+    c.stop_timeout_s = t->get_in("stop_timeout_s", 1, 600, c.stop_timeout_s);
+    c.command_resend_s = t->get_in("command_resend_s", 0.05, 60, c.command_resend_s);
+  }
+  for (const auto& e : s.child("steps").elements()) {
+    Step st;
+    auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land"});
+    st.kind = kind == "takeoff" ? StepKind::Takeoff : kind == "velocity" ? StepKind::Velocity
+              : kind == "hold"  ? StepKind::Hold
+                                : StepKind::Land;
+    st.name = e.get<std::string>("name", kind);
+    st.duration_s = e.get_in("duration_s", 0.1, 3600);
+    if (st.kind == StepKind::Takeoff) st.altitude_m = e.get_in("altitude_m", 0.5, 120);
+    if (st.kind == StepKind::Velocity) {
+      auto v = e.get<std::vector<double>>("velocity_ned_mps");
+      if (v.size() != 3) e.child("velocity_ned_mps").fail("expected [north, east, down]");
+      for (int i = 0; i < 3; ++i) st.velocity_ned_mps[i] = v[static_cast<size_t>(i)];
+    }
+    c.steps.push_back(st);
+  }
+  if (c.steps.empty()) s.child("steps").fail("list at least one step");
+  return c;
+}
+
+}  // namespace vdt::scenario

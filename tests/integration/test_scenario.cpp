@@ -1,0 +1,115 @@
+// The whole tele-operation loop with real processes: vdt-scenario starts vehicle-sim (on a free UDP port),
+// aerodb-service, flight-dynamics, d2p-gateway and the recorder on the test's DDS domain, engages, flies a short
+// square, lands, stops them all and writes its report. The test checks the report's figures against the seed's
+// requirements and the stated bounds.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vdt/testing/child_process.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using vdt::testing::program_path;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void replace_all(std::string& s, const std::string& from, const std::string& to) {
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+}
+
+// The repository's config with its relative paths made absolute against this build tree.
+fs::path copy_config(const fs::path& dir, const std::string& name, std::vector<std::pair<std::string, std::string>> subst) {
+  auto text = read_text(fs::path(VDT_SOURCE_DIR) / "config" / name);
+  for (const auto& [from, to] : subst) replace_all(text, from, to);
+  const auto out = dir / name;
+  std::ofstream(out) << text;
+  return out;
+}
+
+class ScenarioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    vdt::testing::clean_shared_memory(vdt::testing::test_domain_id());
+    dir_ = fs::temp_directory_path() / ("vdt_scenario_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string data = std::string(VDT_BINARY_DIR) + "/data/";
+    const std::string cfg = std::string(VDT_SOURCE_DIR) + "/config/";
+    copy_config(dir_, "flight-dynamics.yaml", {{"../build/data/", data}, {"gains: control/", "gains: " + cfg + "control/"}});
+    copy_config(dir_, "aerodb-service.yaml", {{"../build/data/", data}});
+    copy_config(dir_, "vehicle-sim.yaml", {{"vehicle_file: vehicles/", "vehicle_file: " + cfg + "vehicles/"}});
+    copy_config(dir_, "d2p-gateway.yaml", {});
+    copy_config(dir_, "recorder.yaml", {});
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write_scenario(const std::string& steps) {
+    const auto p = dir_ / "scenario.yaml";
+    std::ofstream(p) << "scenario:\n  vehicle_id: kp2-1\n  aircraft_port: 0\n  services:\n"
+                        "    vehicle_sim: vehicle-sim.yaml\n    aerodb_service: aerodb-service.yaml\n"
+                        "    flight_dynamics: flight-dynamics.yaml\n    d2p_gateway: d2p-gateway.yaml\n"
+                        "    recorder: recorder.yaml\n  steps:\n"
+                     << steps;
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ScenarioTest, SquareFlightEndToEnd) {
+  const auto scenario = write_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 5}\n"
+      "    - {name: east, kind: velocity, velocity_ned_mps: [0, 3, 0], duration_s: 5}\n"
+      "    - {name: south, kind: velocity, velocity_ned_mps: [-3, 0, 0], duration_s: 5}\n"
+      "    - {name: west, kind: velocity, velocity_ned_mps: [0, -3, 0], duration_s: 5}\n"
+      "    - {name: hold, kind: hold, duration_s: 3}\n"
+      "    - {name: land, kind: land, duration_s: 20}\n");
+  const auto run_dir = dir_ / "run";
+  auto r = vdt::testing::run_program(program_path("vdt-scenario"),
+                                     {"--config", scenario.string(), "--output-dir", run_dir.string()},
+                                     std::chrono::seconds(200));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(read_text(run_dir / "scenario_summary.json"));
+  EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+  const auto& m = summary["measured"];
+  // The seed's D2P rate, measured at the bus over the engaged flight.
+  EXPECT_NEAR(m["setpoint_rate_hz"].get<double>(), 30.0, 1.0) << m.dump(2);
+  EXPECT_GE(m["setpoint_rate_min_1s_hz"].get<double>(), 29.0);
+  EXPECT_LE(m["setpoint_rate_max_1s_hz"].get<double>(), 31.0);
+  // No setpoint is made from a twin state older than the gateway's stale threshold (0.3 s).
+  EXPECT_LE(m["twin_to_setpoint_latency_ms"]["max"].get<double>(), 300.0);
+  EXPECT_GT(m["setpoints"].get<int>(), 30 * 30);
+  // Synchronization: the gateway limits the position lead to 3 m and the speed to 3 m/s, so an aircraft that
+  // follows stays within the lead plus its own response lag; a diverging aircraft exceeds these.
+  EXPECT_GT(m["sync_samples"].get<int>(), 100);
+  EXPECT_LT(m["sync_position_error_m"]["rms"].get<double>(), 2.0) << m.dump(2);
+  EXPECT_LT(m["sync_position_error_m"]["max"].get<double>(), 4.5) << m.dump(2);
+  EXPECT_LT(m["sync_velocity_error_mps"]["rms"].get<double>(), 1.5) << m.dump(2);
+  // The report: vdt report's plots beside the summary.
+  EXPECT_TRUE(fs::exists(run_dir / "report" / "velocity_north.png"));
+  EXPECT_TRUE(fs::exists(run_dir / "report" / "heading.png"));
+  EXPECT_TRUE(fs::exists(run_dir / "scenario_summary.md"));
+  // Every part stopped cleanly (the runner checks the exit codes; its output names each).
+  for (const char* part : {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"})
+    EXPECT_NE(r.out.find(std::string(part) + " stopped cleanly"), std::string::npos) << part << "\n" << r.out;
+}
+
+TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {
+  const auto scenario = write_scenario("    - {name: up, kind: teleport, duration_s: 1}\n");
+  auto r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", scenario.string()});
+  EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("kind"), std::string::npos) << r.out << r.err;
+}
+
+}  // namespace

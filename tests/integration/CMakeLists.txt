@@ -44,3 +44,5 @@ add_dependencies(test_d2p_gateway d2p-gateway)
 vdt_add_test(test_scenario SOURCES test_scenario.cpp
   DEPS vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 300)
 add_dependencies(test_scenario vdt-scenario kp2_aerodb)
+# Five real-time processes: run it alone so that a parallel test does not starve the twin on a 2-core machine.
+set_tests_properties(test_scenario PROPERTIES RUN_SERIAL TRUE)

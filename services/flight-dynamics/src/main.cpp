@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
     uint64_t tick = 0;
     uint32_t sequence = 0;
     uint64_t overruns = 0;
+    std::deque<std::chrono::steady_clock::time_point> recent_overruns;
     msg::VehicleState sample;
     while (!ctx.stop().stop_requested()) {
       std::deque<msg::OperatorCommand> cmds;
@@ -179,11 +180,22 @@ int main(int argc, char** argv) {
       if (!config.lockstep) {
         next += period;
         const auto now = std::chrono::steady_clock::now();
-        if (now > next + 10 * period) {  // far behind: say so and start again rather than racing to catch up
+        // Far behind (a stall of the machine): start again from now rather than racing to catch up. One stall
+        // is logged; only repeated stalls make the twin DEGRADED, which stops the D2P gateway forwarding it.
+        if (now > next + std::max<std::chrono::steady_clock::duration>(10 * period, std::chrono::milliseconds(100))) {
           ++overruns;
-          ctx.set_health(msg::SERVICE_STATE_DEGRADED, "the twin could not keep up with the wall clock (" +
-                                                          std::to_string(overruns) + " resets)");
+          recent_overruns.push_back(now);
+          while (!recent_overruns.empty() && now - recent_overruns.front() > std::chrono::seconds(10))
+            recent_overruns.pop_front();
+          ctx.log().warn("twin.overrun", {{"behind_ms", std::chrono::duration<double, std::milli>(now - next).count()},
+                                          {"total", overruns}});
+          if (recent_overruns.size() >= 3)
+            ctx.set_health(msg::SERVICE_STATE_DEGRADED, "the twin could not keep up with the wall clock (" +
+                                                            std::to_string(recent_overruns.size()) + " stalls in 10 s)");
           next = now;
+        } else if (!recent_overruns.empty() && now - recent_overruns.back() > std::chrono::seconds(10)) {
+          recent_overruns.clear();
+          ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
         }
         std::this_thread::sleep_until(next);
       }

@@ -14,23 +14,15 @@
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/eventually.hpp"
 
 namespace bus = vdt::bus;
 namespace msg = vdt::msg;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using vdt::testing::eventually;
 
 namespace {
-
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
 
 fs::path write_config(const std::string& extra = "") {
   const fs::path dir = fs::path(::testing::TempDir()) / ("fd-" + std::to_string(::getpid()));

@@ -13,24 +13,16 @@
 #include "vdt/bus/writer.hpp"
 #include "vdt/msg/json.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/eventually.hpp"
 
 namespace bus = vdt::bus;
 namespace msg = vdt::msg;
 using namespace std::chrono_literals;
+using vdt::testing::eventually;
 using vdt::testing::ChildProcess;
 using vdt::testing::program_path;
 
 namespace {
-
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 // The test process as an observer of ServiceHealth.
 class HealthWatch {

@@ -13,10 +13,12 @@
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/eventually.hpp"
 
 namespace bus = vdt::bus;
 namespace msg = vdt::msg;
 using namespace std::chrono_literals;
+using vdt::testing::eventually;
 
 namespace {
 
@@ -25,16 +27,6 @@ bus::ParticipantOptions options(const std::string& name) {
   o.name = name;
   o.domain_id = vdt::testing::test_domain_id();
   return o;
-}
-
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds timeout = 5s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
 }
 
 class BusTest : public ::testing::Test {
@@ -65,7 +57,7 @@ TEST_F(BusTest, VehicleStateCrossesBetweenParticipants) {
   s.actuators().rotor_throttle()[2] = 0.55;
   s.aerodb_version("kp2@1");
   ASSERT_TRUE(writer.write(s));
-  ASSERT_TRUE(eventually([&] { std::lock_guard lock(m); return !got.empty(); }));
+  ASSERT_TRUE(eventually([&] { std::lock_guard lock(m); return !got.empty(); }, 5s));
   std::lock_guard lock(m);
   EXPECT_EQ(got[0], s);
   EXPECT_EQ(reader.stats().received, 1u);
@@ -106,7 +98,7 @@ TEST_F(BusTest, DisposeIsSeenAsACleanEnd) {
   h.instance_id("svc/host/1");
   writer.write(h);
   writer.dispose(h);
-  EXPECT_TRUE(eventually([&] { return disposed.load(); }));
+  EXPECT_TRUE(eventually([&] { return disposed.load(); }, 5s));
 }
 
 TEST_F(BusTest, TransientLocalStatusReachesALateJoiner) {
@@ -121,7 +113,7 @@ TEST_F(BusTest, TransientLocalStatusReachesALateJoiner) {
   bus::Reader<msg::LinkStatus> reader(b, bus::topics::link_status, [&](const msg::LinkStatus& s, const bus::SampleMeta& meta) {
     if (meta.valid_data) rate = s.setpoint_rate_hz();
   });
-  EXPECT_TRUE(eventually([&] { return rate.load() == 30.0; }));
+  EXPECT_TRUE(eventually([&] { return rate.load() == 30.0; }, 5s));
 }
 
 namespace {
@@ -152,7 +144,7 @@ TEST_F(BusTest, DefaultProfileAnnouncesOnlyLoopbackAndSharedMemory) {
   o.listener = &collector;
   bus::Participant observer(o);
   bus::Participant other(options("announcer"));
-  ASSERT_TRUE(eventually([&] { std::lock_guard lock(collector.mutex); return collector.seen > 0; }));
+  ASSERT_TRUE(eventually([&] { std::lock_guard lock(collector.mutex); return collector.seen > 0; }, 5s));
   std::lock_guard lock(collector.mutex);
   ASSERT_FALSE(collector.locators.empty());
   bool has_shm = false;

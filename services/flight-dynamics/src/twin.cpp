@@ -62,7 +62,8 @@ Twin::Twin(const TwinConfig& config, std::shared_ptr<const aero::AeroDb> aerodb,
     : config_(config),
       aerodb_version_(std::move(aerodb_version)),
       sim_(make_sim(config, std::move(aerodb))),
-      fc_(gains, sim_.model().params().propulsion) {}
+      fc_(gains, sim_.model().params().propulsion),
+      surfaces_(sim_.model().params().surfaces) {}
 
 control::VehicleState Twin::estimate() {
   const auto x = sim_.state();
@@ -170,9 +171,9 @@ void Twin::fill(msg::VehicleState& out, int64_t stamp_ns, uint32_t sequence) {
   for (size_t i = 0; i < 4; ++i) out.actuators().rotor_throttle()[i] = in.throttle[i];
   out.actuators().front_tilt_cmd_rad(0.5 * (in.tilt_rad[0] + in.tilt_rad[1]));
   out.actuators().aileron_rad(in.aileron_rad);
-  // Elevator and rudder equivalents as the two ruddervators would be mixed (elevator + rudder, elevator - rudder).
-  out.actuators().ruddervator_left_rad(in.elevator_rad + in.rudder_rad);
-  out.actuators().ruddervator_right_rad(in.elevator_rad - in.rudder_rad);
+  const auto mixed = surfaces_.ruddervatorMixer().mix({in.elevator_rad, in.rudder_rad}).surfaces;
+  out.actuators().ruddervator_left_rad(mixed.left_rad);
+  out.actuators().ruddervator_right_rad(mixed.right_rad);
   out.force_body_n(v3(o.total_force_body));
   out.moment_body_nm(v3(o.total_moment_body));
   out.battery().voltage_v(o.propulsion.battery.terminal_v);

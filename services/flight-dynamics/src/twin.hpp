@@ -11,6 +11,7 @@
 
 #include "vdt/control/flight_controller.hpp"
 #include "vdt/msg/reflect.hpp"
+#include "vdt/propulsion/control_surfaces.hpp"
 #include "vdt/vehicle/simulator.hpp"
 
 namespace vdt::flight_dynamics {
@@ -44,6 +45,7 @@ class Twin {
   std::string aerodb_version_;
   vehicle::Simulator sim_;
   control::FlightController fc_;
+  propulsion::ControlSurfaceSystem surfaces_;  // its mixer turns elevator/rudder into the two ruddervators
   Eigen::Vector3d last_velocity_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration_ = Eigen::Vector3d::Zero();
 };

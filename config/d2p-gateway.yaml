@@ -30,6 +30,7 @@ d2p_gateway:
   command_attempts: 5
   auto_engage: false                   # true: engage once as soon as twin and aircraft are ready
   disengage_action: hold               # hold | land: what the aircraft is told when the gateway stops while engaged
+  land_with_twin: true                 # the engaged twin touched down: hand the aircraft to AUTO.LAND (touchdown, disarm)
   twin_service: flight-dynamics        # the ServiceHealth that must be RUNNING for setpoints to flow
   require_twin_health: true
   link_status_rate_hz: 2               # vdt/d2p/link_status, and on every change of engagement/link/armed/mode

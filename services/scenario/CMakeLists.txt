@@ -1,5 +1,6 @@
 # vdt-scenario: the tele-operation scenario as one job (docs/SCENARIO.md).
 vdt_add_executable(vdt-scenario
-  SOURCES src/main.cpp src/scenario_config.cpp src/child.cpp src/metrics.cpp
-  DEPS vdt::runtime vdt::bus vdt::config nlohmann_json::nlohmann_json)
+  SOURCES src/main.cpp src/runner.cpp src/steps.cpp src/report.cpp src/faults.cpp src/link_relay.cpp
+          src/scenario_config.cpp src/child.cpp src/metrics.cpp
+  DEPS vdt::runtime vdt::bus vdt::config vdt::mavlink vdt::mavlink_router nlohmann_json::nlohmann_json)
 add_dependencies(vdt-scenario vehicle-sim aerodb-service flight-dynamics d2p-gateway recorder vdt)

@@ -1,12 +1,14 @@
 // The whole tele-operation loop with real processes: vdt-scenario starts vehicle-sim (on a free UDP port),
 // aerodb-service, flight-dynamics, d2p-gateway and the recorder on the test's DDS domain, engages, flies a short
 // square, lands, stops them all and writes its report. The test checks the report's figures against the seed's
-// requirements and the stated bounds.
+// requirements and the stated bounds; two more runs break the loop on purpose (the twin killed, the radio link
+// cut) and check what the aircraft and the gateway did about it, as measured at the aircraft's side of the link.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -36,6 +38,12 @@ fs::path copy_config(const fs::path& dir, const std::string& name, std::vector<s
   return out;
 }
 
+// The runner names each part that exited 0 after its SIGTERM.
+void expect_stopped_cleanly(const std::string& out, std::initializer_list<const char*> parts) {
+  for (const char* part : parts)
+    EXPECT_NE(out.find(std::string(part) + " stopped cleanly"), std::string::npos) << part << "\n" << out;
+}
+
 class ScenarioTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -53,14 +61,24 @@ class ScenarioTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  fs::path write_scenario(const std::string& steps) {
+  fs::path write_scenario(const std::string& steps, const std::string& extra = "") {
     const auto p = dir_ / "scenario.yaml";
     std::ofstream(p) << "scenario:\n  vehicle_id: kp2-1\n  aircraft_port: 0\n  services:\n"
                         "    vehicle_sim: vehicle-sim.yaml\n    aerodb_service: aerodb-service.yaml\n"
                         "    flight_dynamics: flight-dynamics.yaml\n    d2p_gateway: d2p-gateway.yaml\n"
-                        "    recorder: recorder.yaml\n  steps:\n"
+                        "    recorder: recorder.yaml\n"
+                     << extra << "  steps:\n"
                      << steps;
     return p;
+  }
+
+  // Runs the scenario; its summary (the test fails on a non-zero exit).
+  nlohmann::json run_scenario(const fs::path& scenario, vdt::testing::RunResult& r) {
+    r = vdt::testing::run_program(program_path("vdt-scenario"),
+                                  {"--config", scenario.string(), "--output-dir", (dir_ / "run").string()},
+                                  std::chrono::seconds(200));
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return nlohmann::json::parse(read_text(dir_ / "run" / "scenario_summary.json"));
   }
 
   fs::path dir_;
@@ -101,8 +119,70 @@ TEST_F(ScenarioTest, SquareFlightEndToEnd) {
   EXPECT_TRUE(fs::exists(run_dir / "report" / "heading.png"));
   EXPECT_TRUE(fs::exists(run_dir / "scenario_summary.md"));
   // Every part stopped cleanly (the runner checks the exit codes; its output names each).
-  for (const char* part : {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"})
-    EXPECT_NE(r.out.find(std::string(part) + " stopped cleanly"), std::string::npos) << part << "\n" << r.out;
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
+}
+
+// The twin dies mid-flight (kill -9 of flight-dynamics): the gateway stops streaming and commands Hold; the
+// aircraft must hold within COM_OF_LOSS_T (1.0 s in config/vehicle-sim.yaml) plus 0.5 s, and no setpoint may
+// reach it after the twin's newest state went stale (0.3 s). Judged at the aircraft's side of the link.
+TEST_F(ScenarioTest, TwinKilledMidFlightHoldsTheAircraftAndNothingStaleReachesIt) {
+  const auto scenario = write_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
+      "    - {name: twin-dies, kind: kill_twin, duration_s: 3}\n"
+      "    - {name: down, kind: aircraft_land, duration_s: 30}\n",
+      "  link: {relay: true}\n");
+  vdt::testing::RunResult r;
+  const auto summary = run_scenario(scenario, r);
+  EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
+  const auto& f = summary["faults"][0];
+  std::cout << "twin killed: " << f.dump() << "\n";
+  ASSERT_FALSE(f["hold_accepted_after_kill_s"].is_null()) << f.dump(2);
+  EXPECT_LE(f["hold_accepted_after_kill_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
+  EXPECT_LE(f["hold_shown_after_kill_s"].get<double>(), 1.0 + 0.5 + 1.0) << "a 1 Hz HEARTBEAT confirms it";
+  // The gateway's own threshold: Hold once the newest state is older than 0.3 s, not before.
+  EXPECT_GE(f["hold_commanded_after_last_twin_state_s"].get<double>(), 0.3 - 0.034);
+  EXPECT_EQ(f["setpoints_after_stale"].get<int>(), 0);
+  EXPECT_LE(f["last_setpoint_after_last_twin_state_s"].get<double>(), 0.3 + 0.02);
+  EXPECT_NE(r.out.find("flight-dynamics was killed by the scenario"), std::string::npos) << r.out;
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "aerodb-service", "vehicle-sim"});
+}
+
+// The radio link drops for 3 s in flight and comes back: the aircraft's own offboard-loss failsafe within
+// COM_OF_LOSS_T plus 0.5 s, the gateway sees the link go down and stops streaming (nothing sent while it
+// knows the link is down), sees it come back, and only an explicit ENGAGE drives the aircraft again; after
+// that the aircraft follows the twin as before and lands.
+TEST_F(ScenarioTest, LinkLossIsSurvivedAndTheAircraftIsReEngaged) {
+  const auto scenario = write_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
+      "    - {name: radio-drop, kind: link_outage, duration_s: 3}\n"
+      "    - {name: re-engage, kind: engage, duration_s: 20}\n"
+      "    - {name: west, kind: velocity, velocity_ned_mps: [0, -3, 0], duration_s: 5}\n"
+      "    - {name: hold, kind: hold, duration_s: 3}\n"
+      "    - {name: land, kind: land, duration_s: 25}\n",
+      "  link: {relay: true}\n");
+  vdt::testing::RunResult r;
+  const auto summary = run_scenario(scenario, r);
+  EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
+  const auto& f = summary["faults"][0];
+  std::cout << "link outage: " << f.dump() << "\nmeasured: " << summary["measured"].dump() << "\n";
+  ASSERT_FALSE(f["failsafe_after_cut_s"].is_null()) << f.dump(2);
+  // PX4 counts COM_OF_LOSS_T from the last setpoint, which left at most one 30 Hz period before the cut.
+  EXPECT_GE(f["failsafe_after_cut_s"].get<double>(), 1.0 - 0.034) << f.dump(2);
+  EXPECT_LE(f["failsafe_after_cut_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
+  EXPECT_LE(f["gateway_link_down_after_cut_s"].get<double>(), 1.5 + 0.5) << f.dump(2);
+  EXPECT_LE(f["gateway_link_up_after_restore_s"].get<double>(), 1.5) << f.dump(2);
+  EXPECT_EQ(f["setpoints_sent_while_link_down"].get<int>(), 0);
+  EXPECT_GT(f["datagrams_lost_to_aircraft"].get<int>(), 0) << "the cut really dropped traffic";
+  const auto& m = summary["measured"];
+  EXPECT_EQ(m["engaged_windows"].get<int>(), 2) << "engaged before the drop and again after the ENGAGE";
+  EXPECT_GE(m["setpoint_rate_min_1s_hz"].get<double>(), 29.0) << m.dump(2);
+  EXPECT_LE(m["setpoint_rate_max_1s_hz"].get<double>(), 31.0) << m.dump(2);
+  EXPECT_LT(m["sync_position_error_m"]["max"].get<double>(), 4.5) << "re-anchored: they start together again";
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
 }
 
 TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {
@@ -110,6 +190,11 @@ TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {
   auto r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", scenario.string()});
   EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("kind"), std::string::npos) << r.out << r.err;
+  // A fault that is judged at the aircraft needs the relay.
+  const auto no_relay = write_scenario("    - {name: cut, kind: link_outage, duration_s: 1}\n");
+  r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", no_relay.string()});
+  EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("relay"), std::string::npos) << r.out << r.err;
 }
 
 }  // namespace

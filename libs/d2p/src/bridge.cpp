@@ -169,6 +169,7 @@ void Bridge::engage(const Instant& now, BridgeOutput& out) {
   streamed_since_start_ = 0;
   ack_accepted_ = false;
   engagement_lost_since_.reset();
+  twin_flew_while_engaged_ = false;
   set_state(EngagementState::streaming, now, out, "streaming setpoints before the Offboard switch");
 }
 
@@ -264,6 +265,12 @@ void Bridge::advance(const Instant& now, BridgeOutput& out) {
       }
       return;
     case EngagementState::engaged:
+      if (twin_ && !twin_->on_ground) twin_flew_while_engaged_ = true;
+      if (config_.land_with_twin && twin_flew_while_engaged_ && twin_ && twin_->on_ground) {
+        set_state(EngagementState::disengaging, now, out, "the twin has landed: the aircraft lands in AUTO.LAND");
+        command_mode(mav::px4_mode::auto_land, now, out);
+        return;
+      }
       if (in_offboard(a) && a.armed) {
         engagement_lost_since_.reset();
       } else if (!engagement_lost_since_) {
@@ -281,6 +288,13 @@ void Bridge::advance(const Instant& now, BridgeOutput& out) {
 void Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   if (auto p = twin_problem(now)) {
     safety_stop(*p, now, out);
+    return;
+  }
+  if (!monitor_.link_up(now.steady)) {
+    // The aircraft cannot be seen, so neither the lead nor the engagement can be checked. PX4 leaves Offboard on
+    // its own after COM_OF_LOSS_T; the Hold asked here wins if the uplink still works. Resuming needs an ENGAGE,
+    // because the aircraft will not be where the twin thinks it is.
+    safety_stop("aircraft link lost: no telemetry for " + ms_text(config_.telemetry_timeout), now, out);
     return;
   }
   const AircraftState& a = telemetry_.state();
@@ -325,8 +339,21 @@ void Bridge::periodic(const Instant& now, BridgeOutput& out) {
   }
 }
 
+void Bridge::watch_link(const Instant& now, BridgeOutput& out) {
+  const bool up = monitor_.link_up(now.steady);
+  if (up == link_was_up_) return;
+  link_was_up_ = up;
+  if (up) {
+    if (link_ever_up_) out.event(EventSeverity::info, "link.restored", "telemetry from the aircraft again");
+    link_ever_up_ = true;
+  } else {
+    out.event(EventSeverity::warning, "link.lost", "no telemetry from the aircraft for " + ms_text(config_.telemetry_timeout));
+  }
+}
+
 void Bridge::tick(const Instant& now, BridgeOutput& out) {
   periodic(now, out);
+  watch_link(now, out);
   if (state_ == EngagementState::disengaged && config_.auto_engage && !auto_engaged_ && !engage_problem(now)) {
     auto_engaged_ = true;
     engage(now, out);

@@ -95,6 +95,7 @@ GatewayConfig read_config(const config::Node& root) {
   b.commands.max_attempts = static_cast<int>(s.get_in("command_attempts", 1, 256, b.commands.max_attempts));
   b.auto_engage = s.get<bool>("auto_engage", false);
   b.require_twin_health = s.get<bool>("require_twin_health", true);
+  b.land_with_twin = s.get<bool>("land_with_twin", b.land_with_twin);
   c.disengage_action = s.get_choice("disengage_action", {"hold", "land"}, "hold") == "land" ? d2p::DisengageAction::land
                                                                                              : d2p::DisengageAction::hold;
   c.twin_service = s.get<std::string>("twin_service", c.twin_service);

@@ -74,6 +74,7 @@ d2p::TwinSample twin_sample(const msg::VehicleState& s) {
   t.velocity_ned_mps = {s.velocity_ned_mps().x(), s.velocity_ned_mps().y(), s.velocity_ned_mps().z()};
   const auto& q = s.attitude();
   t.yaw_rad = d2p::yaw_of(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()));
+  t.on_ground = s.landed_state() == msg::LANDED_STATE_ON_GROUND;
   return t;
 }
 

@@ -52,6 +52,14 @@ bool Child::reap(bool block) {
 
 bool Child::running() { return !reap(false); }
 
+void Child::kill_as_fault() {
+  killed_as_fault_ = true;
+  if (!reap(false)) {
+    ::kill(pid_, SIGKILL);
+    reap(true);
+  }
+}
+
 std::optional<int> Child::stop(std::chrono::milliseconds timeout) {
   if (!reap(false)) ::kill(pid_, SIGTERM);
   const auto end = std::chrono::steady_clock::now() + timeout;

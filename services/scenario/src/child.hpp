@@ -26,6 +26,9 @@ class Child {
   // SIGTERM, then waits; the exit code (128 + signal if killed), nullopt if it did not end in time.
   std::optional<int> stop(std::chrono::milliseconds timeout);
   std::optional<int> exit_code() const { return exit_code_; }
+  // kill -9 on purpose (a fault step): reaped at once, and from then on its end is not a failure.
+  void kill_as_fault();
+  bool killed_as_fault() const { return killed_as_fault_; }
 
  private:
   bool reap(bool block);
@@ -33,6 +36,7 @@ class Child {
   std::filesystem::path log_;
   pid_t pid_ = -1;
   std::optional<int> exit_code_;
+  bool killed_as_fault_ = false;
 };
 
 }  // namespace vdt::scenario

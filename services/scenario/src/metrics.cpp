@@ -18,10 +18,12 @@ void Metrics::add_setpoint(const SetpointSample& s) {
   std::lock_guard lock(mutex_);
   setpoints_.push_back(s);
 }
-void Metrics::set_window(int64_t begin_ns, int64_t end_ns) {
+void Metrics::add_window(int64_t begin_ns, int64_t end_ns) {
   std::lock_guard lock(mutex_);
-  begin_ns_ = begin_ns;
-  end_ns_ = end_ns;
+  if (end_ns > begin_ns) windows_.emplace_back(begin_ns, end_ns);
+}
+bool Metrics::in_window(int64_t t) const {
+  return std::any_of(windows_.begin(), windows_.end(), [t](const auto& w) { return t >= w.first && t <= w.second; });
 }
 
 double percentile(std::vector<double> values, double q) {
@@ -49,12 +51,14 @@ double or_null(double x) { return std::isfinite(x) ? x : -1.0; }
 nlohmann::json Metrics::summary() const {
   std::lock_guard lock(mutex_);
   nlohmann::json j;
-  const double window_s = static_cast<double>(end_ns_ - begin_ns_) * 1e-9;
+  double window_s = 0;
+  for (const auto& [b, e] : windows_) window_s += static_cast<double>(e - b) * 1e-9;
   j["engaged_window_s"] = window_s;
+  j["engaged_windows"] = windows_.size();
   std::vector<double> latency_ms;
   std::vector<int64_t> stamps;
   for (const auto& s : setpoints_)
-    if (s.stamp_ns >= begin_ns_ && s.stamp_ns <= end_ns_) {
+    if (in_window(s.stamp_ns)) {
       stamps.push_back(s.stamp_ns);
       latency_ms.push_back(static_cast<double>(s.stamp_ns - s.twin_stamp_ns) * 1e-6);
     }
@@ -63,11 +67,13 @@ nlohmann::json Metrics::summary() const {
   j["setpoint_rate_hz"] = window_s > 0 ? static_cast<double>(stamps.size()) / window_s : 0.0;
   // Per whole second of the window: the rate the aircraft saw second by second.
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (int64_t t = begin_ns_; t + 1'000'000'000 <= end_ns_; t += 1'000'000'000) {
-    const auto n = std::lower_bound(stamps.begin(), stamps.end(), t + 1'000'000'000) -
-                   std::lower_bound(stamps.begin(), stamps.end(), t);
-    lo = std::min(lo, static_cast<double>(n));
-    hi = std::max(hi, static_cast<double>(n));
+  for (const auto& [begin, end] : windows_) {
+    for (int64_t t = begin; t + 1'000'000'000 <= end; t += 1'000'000'000) {
+      const auto n = std::lower_bound(stamps.begin(), stamps.end(), t + 1'000'000'000) -
+                     std::lower_bound(stamps.begin(), stamps.end(), t);
+      lo = std::min(lo, static_cast<double>(n));
+      hi = std::max(hi, static_cast<double>(n));
+    }
   }
   j["setpoint_rate_min_1s_hz"] = or_null(lo);
   j["setpoint_rate_max_1s_hz"] = hi;
@@ -81,7 +87,7 @@ nlohmann::json Metrics::summary() const {
   double sp = 0, sv = 0, mp = 0, mv = 0;
   size_t n = 0;
   for (const auto& ph : physical_) {
-    if (ph.stamp_ns < begin_ns_ || ph.stamp_ns > end_ns_) continue;
+    if (!in_window(ph.stamp_ns)) continue;
     auto it = std::lower_bound(twin.begin(), twin.end(), ph.stamp_ns,
                                [](const StateSample& s, int64_t t) { return s.stamp_ns < t; });
     if (it == twin.begin() || it == twin.end()) continue;

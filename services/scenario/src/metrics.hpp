@@ -1,9 +1,11 @@
 // What the scenario measures while it runs, from the bus: twin and physical VehicleStates, ControlSetpoints, and
-// the engaged window. Thread-safe: the bus callbacks add, the main thread reads the summary.
+// the engaged windows (a fault ends one, a re-engagement opens the next). Thread-safe: the bus callbacks add,
+// the main thread reads the summary.
 #pragma once
 
 #include <cstdint>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,9 +28,9 @@ class Metrics {
   void add_twin(const StateSample& s);
   void add_physical(const StateSample& s);
   void add_setpoint(const SetpointSample& s);
-  void set_window(int64_t begin_ns, int64_t end_ns);
+  void add_window(int64_t begin_ns, int64_t end_ns);  // an engaged interval; empty ones are ignored
 
-  // Over the engaged window: setpoint rate (mean and the lowest/highest whole second), latency percentiles
+  // Over the engaged windows: setpoint rate (mean and the lowest/highest whole second), latency percentiles
   // twin stamp -> setpoint, and RMS / maximum |twin - aircraft| of position and velocity with the twin
   // linearly interpolated to each physical stamp.
   nlohmann::json summary() const;
@@ -37,7 +39,8 @@ class Metrics {
   mutable std::mutex mutex_;
   std::vector<StateSample> twin_, physical_;
   std::vector<SetpointSample> setpoints_;
-  int64_t begin_ns_ = 0, end_ns_ = 0;
+  std::vector<std::pair<int64_t, int64_t>> windows_;
+  bool in_window(int64_t t) const;
 };
 
 double percentile(std::vector<double> values, double q);  // q in [0, 1]; NaN when empty

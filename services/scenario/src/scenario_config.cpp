@@ -2,6 +2,25 @@
 
 namespace vdt::scenario {
 
+namespace {
+constexpr StepKind kAllKinds[] = {StepKind::Takeoff, StepKind::Velocity,     StepKind::Hold,     StepKind::Land,
+                                  StepKind::Engage,  StepKind::AircraftLand, StepKind::KillTwin, StepKind::LinkOutage};
+}  // namespace
+
+std::string_view name(StepKind k) {
+  switch (k) {
+    case StepKind::Takeoff: return "takeoff";
+    case StepKind::Velocity: return "velocity";
+    case StepKind::Hold: return "hold";
+    case StepKind::Land: return "land";
+    case StepKind::Engage: return "engage";
+    case StepKind::AircraftLand: return "aircraft_land";
+    case StepKind::KillTwin: return "kill_twin";
+    case StepKind::LinkOutage: return "link_outage";
+  }
+  return "?";
+}
+
 ScenarioConfig read_scenario(const config::Node& root) {
   ScenarioConfig c;
   auto s = root.child("scenario");
@@ -20,13 +39,17 @@ ScenarioConfig read_scenario(const config::Node& root) {
     c.engage_timeout_s = t->get_in("engage_timeout_s", 1, 600, c.engage_timeout_s);
     c.stop_timeout_s = t->get_in("stop_timeout_s", 1, 600, c.stop_timeout_s);
     c.command_resend_s = t->get_in("command_resend_s", 0.05, 60, c.command_resend_s);
+    c.fault_margin_s = t->get_in("fault_margin_s", 0.0, 30, c.fault_margin_s);
   }
+  if (auto l = s.find("link")) c.link_relay = l->get<bool>("relay", c.link_relay);
   for (const auto& e : s.child("steps").elements()) {
     Step st;
-    auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land"});
-    st.kind = kind == "takeoff" ? StepKind::Takeoff : kind == "velocity" ? StepKind::Velocity
-              : kind == "hold"  ? StepKind::Hold
-                                : StepKind::Land;
+    const auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land", "engage", "aircraft_land",
+                                            "kill_twin", "link_outage"});
+    for (StepKind k : kAllKinds)
+      if (name(k) == kind) st.kind = k;
+    if ((st.kind == StepKind::LinkOutage || st.kind == StepKind::KillTwin) && !c.link_relay)
+      e.child("kind").fail(kind + " is judged at the aircraft's side of the link: set link: {relay: true}");
     st.name = e.get<std::string>("name", kind);
     st.duration_s = e.get_in("duration_s", 0.1, 3600);
     if (st.kind == StepKind::Takeoff) st.altitude_m = e.get_in("altitude_m", 0.5, 120);

@@ -3,20 +3,23 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vdt/config/config.hpp"
 
 namespace vdt::scenario {
 
-enum class StepKind { Takeoff, Velocity, Hold, Land };
+// Operator steps (Takeoff .. Land) go to the twin; Engage and AircraftLand go to the gateway; KillTwin and
+// LinkOutage are the faults a test team injects (docs/SCENARIO.md, "Faults").
+enum class StepKind { Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, LinkOutage };
 
 struct Step {
   std::string name;
   StepKind kind = StepKind::Hold;
   double velocity_ned_mps[3] = {0, 0, 0};  // Velocity
   double altitude_m = 0;                   // Takeoff: height above the take-off point
-  double duration_s = 0;                   // how long the step lasts (Takeoff/Land: the longest it may take)
+  double duration_s = 0;  // how long the step lasts (Takeoff, Land, Engage, AircraftLand: the longest it may take)
 };
 
 struct ScenarioConfig {
@@ -29,10 +32,14 @@ struct ScenarioConfig {
   double engage_timeout_s = 15;
   double stop_timeout_s = 10;
   double command_resend_s = 1.0;  // a velocity command is repeated this often (an operator's stick)
+  double fault_margin_s = 0.5;    // a fault's Hold must come within COM_OF_LOSS_T plus this
+  bool link_relay = false;        // route the gateway's link through the scenario's relay (LinkOutage needs it)
   std::vector<Step> steps;
 };
 
 // Reads root["scenario"]; a bad value throws config::ConfigError naming file, line and key.
 ScenarioConfig read_scenario(const config::Node& root);
+
+std::string_view name(StepKind k);
 
 }  // namespace vdt::scenario

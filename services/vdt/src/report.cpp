@@ -65,6 +65,15 @@ std::vector<double> unwrap_breaks(const std::vector<double>& t, const std::vecto
   return out;
 }
 
+// True when more headings of all tracks lie within 90 degrees of north than of south.
+template <class Tracks>
+bool mostly_north(const Tracks& tracks) {
+  size_t north = 0, south = 0;
+  for (const auto& [key, tr] : tracks)
+    for (double d : tr.heading) (d > 90.0 && d < 270.0 ? south : north)++;
+  return north > south;
+}
+
 std::string fixed(double v, int decimals) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(decimals) << v;
@@ -129,9 +138,13 @@ int report(const ReportOptions& o) {
       co.x.label = "time since start of recording [s]";
       co.y.label = q.unit;
       co.x.min = 0;
+      // A flight that heads mostly north would cross the 0/360 seam with every wobble; PX4's flight review
+      // plots yaw in [-180, 180) for that reason. The seam goes where the headings are not.
+      const bool signed_heading = q.field == &Track::heading && mostly_north(tracks);
       if (q.field == &Track::heading) {
-        co.y.min = 0;
-        co.y.max = 360;
+        co.y.min = signed_heading ? -180 : 0;
+        co.y.max = signed_heading ? 180 : 360;
+        co.y.label = signed_heading ? "heading [deg, -180..180]" : "heading [deg, 0..360]";
       }
       plot::Chart chart(co);
       // Twin first in the legend, then physical, each in vehicle order.
@@ -147,8 +160,12 @@ int report(const ReportOptions& o) {
         // Per vehicle a pair of colours: twin blue, physical orange for the first vehicle, and so on.
         const size_t v = static_cast<size_t>(std::distance(vehicles.begin(), vehicles.find(key.second)));
         s.color = plot::palette(2 * v + (key.first == "twin" ? 0 : 1));
-        if (q.field == &Track::heading)
-          s.y = unwrap_breaks(tr.t, tr.heading, s.x);
+        if (q.field == &Track::heading) {
+          std::vector<double> h = tr.heading;
+          if (signed_heading)
+            for (auto& d : h) d = d >= 180.0 ? d - 360.0 : d;
+          s.y = unwrap_breaks(tr.t, h, s.x);
+        }
         else {
           s.x = tr.t;
           s.y = tr.*(q.field);

@@ -41,12 +41,17 @@ struct Rig {
       ac.heartbeat();
       ac.local_position();
     }
-    ac.deliver(*bridge, out);
+    if (link_up) ac.deliver(*bridge, out);
     bridge->tick(now, out);
     exchange();
   }
   void exchange() {
     for (int i = 0; i < 3; ++i) {
+      if (!link_up) {
+        cursor = out.frames.size();  // lost on the way up
+        ac.outbox.clear();           // and on the way down
+        return;
+      }
       ac.take(out.frames, cursor);
       ac.deliver(*bridge, out);
     }
@@ -65,6 +70,13 @@ struct Rig {
     bridge->on_request(d2p::EngagementRequest::engage, now, out);
     exchange();
   }
+  // A healthy twin, ENGAGE, and the whole PX4 order through to ENGAGED.
+  bool engage_fully() {
+    healthy();
+    run(100ms);
+    engage();
+    return run_until(EngagementState::engaged);
+  }
 
   d2p::BridgeConfig cfg;
   d2p::Instant now{d2p::SteadyClock::time_point(std::chrono::seconds(1000)), 1'700'000'000'000'000'000};
@@ -75,6 +87,7 @@ struct Rig {
   d2p::TwinSample twin;
   bool twin_live = true;
   bool aircraft_live = true;
+  bool link_up = true;  // false: every frame in either direction is lost
 };
 
 // Index in the aircraft's log of the first COMMAND_LONG with that command (or of a mode), -1 if none.
@@ -225,6 +238,66 @@ TEST(D2pEngagement, StaleTwinStopsTheStreamAndCommandsHold) {
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::streaming);
   ASSERT_TRUE(rig.run_until(EngagementState::engaged));
   EXPECT_EQ(rig.out.reanchors.size(), 2u) << "re-anchored again at the new engagement";
+}
+
+TEST(D2pEngagement, LostLinkStopsTheStreamAndOnlyAnEngageResumesAfterItIsBack) {
+  Rig rig;
+  ASSERT_TRUE(rig.engage_fully());
+  const std::size_t sent_before = rig.out.setpoints.size();
+  const auto lost_at = rig.now.steady;
+  rig.link_up = false;
+  ASSERT_TRUE(rig.run_until(EngagementState::holding, 3s));
+  const auto detected = rig.now.steady - lost_at;
+  EXPECT_GE(detected, rig.cfg.telemetry_timeout) << "not before the telemetry timeout";
+  EXPECT_LE(detected, rig.cfg.telemetry_timeout + 2 * kPeriod);
+  EXPECT_TRUE(rig.out.has_event("link.lost"));
+  EXPECT_TRUE(rig.out.has_event("safety.stop"));
+  const std::size_t sent_at_stop = rig.out.setpoints.size();
+  // Nothing is streamed into the dead link after the stop; the Hold is retried and then reported as failed.
+  rig.run(4s);
+  EXPECT_EQ(rig.out.setpoints.size(), sent_at_stop);
+  EXPECT_GT(sent_at_stop, sent_before);
+  EXPECT_TRUE(rig.out.has_event("safety.hold_failed"));
+
+  // Back: the link is reported restored, the aircraft (which held on its own) is not driven again until ENGAGE.
+  rig.ac.custom_mode = mav::encode_px4_custom_mode(mav::px4_mode::auto_loiter);  // PX4's COM_OBL_RC_ACT
+  rig.link_up = true;
+  rig.run(1s);
+  EXPECT_TRUE(rig.out.has_event("link.restored"));
+  EXPECT_TRUE(rig.bridge->report(rig.now).link_up);
+  EXPECT_EQ(rig.bridge->engagement(), EngagementState::holding);
+  EXPECT_EQ(rig.out.setpoints.size(), sent_at_stop);
+  rig.engage();
+  ASSERT_TRUE(rig.run_until(EngagementState::engaged));
+  EXPECT_EQ(rig.out.reanchors.size(), 2u) << "re-anchored to where the aircraft held";
+}
+
+TEST(D2pEngagement, ATwinThatTouchesDownHandsTheAircraftToLand) {
+  Rig rig;
+  rig.twin.on_ground = true;  // engaged on the ground, before the take-off
+  ASSERT_TRUE(rig.engage_fully());
+  rig.run(1s);
+  EXPECT_EQ(rig.bridge->engagement(), EngagementState::engaged) << "a twin still on the ground is no touchdown";
+  rig.twin.on_ground = false;  // takes off, flies
+  rig.run(2s);
+  EXPECT_EQ(first_command(rig.ac, mav::MavCmd::do_set_mode, mav::px4_mode::auto_land), -1);
+  rig.twin.on_ground = true;  // touches down
+  ASSERT_TRUE(rig.run_until(EngagementState::disengaged, 2s));
+  const long land = first_command(rig.ac, mav::MavCmd::do_set_mode, mav::px4_mode::auto_land);
+  ASSERT_GE(land, 0) << "AUTO.LAND commanded";
+  EXPECT_EQ(setpoints_before(rig.ac, land), rig.ac.received<mav::SetPositionTargetLocalNed>().size())
+      << "the stream stops at the hand-off";
+  EXPECT_TRUE(rig.out.has_event("engagement.disengaging"));
+
+  d2p::BridgeConfig off;
+  off.land_with_twin = false;
+  Rig keep(off);
+  ASSERT_TRUE(keep.engage_fully());
+  keep.twin.on_ground = false;
+  keep.run(1s);
+  keep.twin.on_ground = true;
+  keep.run(1s);
+  EXPECT_EQ(keep.bridge->engagement(), EngagementState::engaged) << "land_with_twin: false keeps following";
 }
 
 TEST(D2pEngagement, StaleTwinIsRefusedEvenBetweenTicksWithAFakeClockJump) {

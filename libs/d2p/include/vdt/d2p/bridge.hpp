@@ -54,6 +54,9 @@ struct BridgeConfig {
   CommandPolicy commands;
   bool auto_engage = false;       // engage once, as soon as twin and aircraft are ready
   bool require_twin_health = true;
+  // When the engaged twin touches down, the aircraft is handed to AUTO.LAND: PX4's land detector (and its
+  // disarm) works in Land, not while it holds an Offboard position setpoint at ground level.
+  bool land_with_twin = true;
 
   void validate() const;  // throws D2pError naming the parameter
 };
@@ -122,6 +125,7 @@ class Bridge {
   void command_arm(const Instant& now, BridgeOutput& out);
   void flush_commands(const Instant& now, BridgeOutput& out);
   void stream_setpoint(const Instant& now, BridgeOutput& out);
+  void watch_link(const Instant& now, BridgeOutput& out);
   void advance(const Instant& now, BridgeOutput& out);
   void handle_outcome(const CommandOutcome& o, const Instant& now, BridgeOutput& out);
   void handle_frame(const mavlink::Frame& frame, const Instant& now, BridgeOutput& out);
@@ -146,6 +150,9 @@ class Bridge {
   bool twin_healthy_ = false;
   std::string twin_health_detail_ = "no health report from the twin yet";
   bool auto_engaged_ = false;
+  bool twin_flew_while_engaged_ = false;  // land_with_twin acts on a touchdown, not on a twin still on the ground
+  bool link_was_up_ = false;   // for link.lost / link.restored
+  bool link_ever_up_ = false;
 
   Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();
   SteadyClock::time_point stream_start_{};

@@ -38,6 +38,7 @@ struct TwinSample {
   Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
   double yaw_rad = 0.0;
+  bool on_ground = false;  // the twin's landed state
 };
 
 enum class FlightMode : std::uint8_t { unknown, manual, hold, takeoff, land, ret, position, velocity, mission, offboard };

@@ -1,0 +1,153 @@
+#include "faults.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <optional>
+
+namespace vdt::scenario {
+namespace {
+namespace mav = vdt::mavlink;
+
+double seconds_between(int64_t from_ns, int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * 1e-9; }
+
+std::string fixed(double v, int digits = 3) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+template <class T, class Pred>
+std::optional<T> first(const std::vector<T>& v, Pred p) {
+  auto it = std::find_if(v.begin(), v.end(), p);
+  if (it == v.end()) return std::nullopt;
+  return *it;
+}
+
+// The delay from `from` to an observation, or null (JSON) when it never came.
+nlohmann::json delay_or_null(std::optional<int64_t> at, int64_t from) {
+  return at ? nlohmann::json(seconds_between(from, *at)) : nlohmann::json(nullptr);
+}
+
+void require_within(const char* what, std::optional<int64_t> at, int64_t from, double bound_s,
+                    std::vector<std::string>& failures) {
+  if (!at) {
+    failures.push_back(std::string(what) + ": never observed");
+  } else if (seconds_between(from, *at) > bound_s) {
+    failures.push_back(std::string(what) + " after " + fixed(seconds_between(from, *at)) + " s, bound " +
+                       fixed(bound_s) + " s");
+  }
+}
+}  // namespace
+
+FaultBounds read_fault_bounds(const std::filesystem::path& vehicle_sim_config,
+                              const std::filesystem::path& gateway_config, double margin_s) {
+  FaultBounds b;
+  b.margin_s = margin_s;
+  const YAML::Node sim = YAML::LoadFile(vehicle_sim_config.string())["vehicle_sim"]["px4"];
+  if (sim && sim["COM_OF_LOSS_T"]) b.of_loss_timeout_s = sim["COM_OF_LOSS_T"].as<double>();
+  if (sim && sim["COM_OBL_RC_ACT"]) {
+    const auto act = sim["COM_OBL_RC_ACT"].as<std::string>();
+    b.loss_mode = act == "land" ? mav::px4_mode::auto_land : act == "return" ? mav::px4_mode::auto_rtl : mav::px4_mode::auto_loiter;
+  }
+  const YAML::Node gw = YAML::LoadFile(gateway_config.string())["d2p_gateway"];
+  if (gw && gw["stale_threshold_s"]) b.stale_threshold_s = gw["stale_threshold_s"].as<double>();
+  if (gw && gw["telemetry_timeout_s"]) b.telemetry_timeout_s = gw["telemetry_timeout_s"].as<double>();
+  return b;
+}
+
+nlohmann::json assess_twin_kill(const RelayLog& log, int64_t killed_ns, int64_t last_twin_stamp_ns,
+                                const FaultBounds& b, std::vector<std::string>& failures) {
+  const auto hold = mav::px4_mode::auto_loiter;
+  const auto cmd = first(log.mode_commands, [&](const auto& c) { return c.wall_ns >= killed_ns && c.mode == hold && c.forwarded; });
+  std::optional<int64_t> cmd_at, ack_at, shown_at;
+  if (cmd) {
+    cmd_at = cmd->wall_ns;
+    if (auto ack = first(log.acks, [&](const auto& a) {
+          return a.wall_ns >= cmd->wall_ns && a.command == mav::MavCmd::do_set_mode && a.result == mav::MavResult::accepted;
+        }))
+      ack_at = ack->wall_ns;
+  }
+  if (auto mode = first(log.aircraft_modes, [&](const auto& m) {
+        return m.wall_ns >= killed_ns && m.custom_mode == mav::encode_px4_custom_mode(hold);
+      }))
+    shown_at = mode->wall_ns;
+
+  const int64_t stale_at = last_twin_stamp_ns + static_cast<int64_t>(b.stale_threshold_s * 1e9);
+  const int64_t allowed = stale_at + static_cast<int64_t>(b.transit_s * 1e9);
+  int after_kill = 0, after_stale = 0;
+  std::optional<int64_t> last_sp;
+  for (int64_t t : log.setpoints_forwarded) {
+    if (t < killed_ns) continue;
+    ++after_kill;
+    after_stale += t > allowed;
+    last_sp = t;
+  }
+  const double bound = b.of_loss_timeout_s + b.margin_s;
+  require_within("Hold accepted by the aircraft after the twin was killed", ack_at, killed_ns, bound, failures);
+  require_within("Hold shown in the aircraft's HEARTBEAT after the twin was killed", shown_at, killed_ns,
+                 bound + b.heartbeat_period_s, failures);
+  if (after_stale > 0)
+    failures.push_back(std::to_string(after_stale) + " setpoint(s) reached the aircraft after the twin's state went stale");
+
+  nlohmann::json j;
+  j["fault"] = "kill_twin";
+  j["killed_ns"] = killed_ns;
+  j["last_twin_stamp_ns"] = last_twin_stamp_ns;
+  j["bound_s"] = bound;
+  j["hold_commanded_after_kill_s"] = delay_or_null(cmd_at, killed_ns);
+  j["hold_accepted_after_kill_s"] = delay_or_null(ack_at, killed_ns);
+  j["hold_shown_after_kill_s"] = delay_or_null(shown_at, killed_ns);
+  j["hold_commanded_after_last_twin_state_s"] = delay_or_null(cmd_at, last_twin_stamp_ns);
+  j["setpoints_after_kill"] = after_kill;
+  j["last_setpoint_after_last_twin_state_s"] = delay_or_null(last_sp, last_twin_stamp_ns);
+  j["setpoints_after_stale"] = after_stale;
+  return j;
+}
+
+nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t restored_ns,
+                                  const std::vector<LinkEvent>& link, const std::vector<int64_t>& setpoint_stamps,
+                                  const FaultBounds& b, std::vector<std::string>& failures) {
+  std::optional<int64_t> failsafe_at, shown_at, lost_at, back_at;
+  if (auto text = first(log.status_texts, [&](const auto& t) {
+        return t.wall_ns >= cut_ns && t.text.find("ailsafe") != std::string::npos;
+      }))
+    failsafe_at = text->wall_ns;
+  if (auto mode = first(log.aircraft_modes, [&](const auto& m) {
+        return m.wall_ns >= cut_ns && m.custom_mode == mav::encode_px4_custom_mode(b.loss_mode);
+      }))
+    shown_at = mode->wall_ns;
+  if (auto down = first(link, [&](const LinkEvent& e) { return e.wall_ns >= cut_ns && !e.link_up; })) lost_at = down->wall_ns;
+  if (auto up = first(link, [&](const LinkEvent& e) { return e.wall_ns >= restored_ns && e.link_up; })) back_at = up->wall_ns;
+  int while_down = 0;
+  if (lost_at)
+    for (int64_t t : setpoint_stamps) while_down += t > *lost_at && t < restored_ns;
+
+  const double bound = b.of_loss_timeout_s + b.margin_s;
+  require_within("the aircraft's offboard-loss failsafe after the link was cut", failsafe_at, cut_ns, bound, failures);
+  require_within("the failsafe mode shown in the aircraft's HEARTBEAT after the link was cut", shown_at, cut_ns,
+                 bound + b.heartbeat_period_s, failures);
+  require_within("the gateway reporting the link down after the cut", lost_at, cut_ns,
+                 b.telemetry_timeout_s + b.margin_s, failures);
+  require_within("the gateway reporting the link up after it was restored", back_at, restored_ns,
+                 b.heartbeat_period_s + b.margin_s, failures);
+  if (while_down > 0)
+    failures.push_back(std::to_string(while_down) + " setpoint(s) sent while the gateway knew the link was down");
+
+  nlohmann::json j;
+  j["fault"] = "link_outage";
+  j["cut_ns"] = cut_ns;
+  j["restored_ns"] = restored_ns;
+  j["outage_s"] = seconds_between(cut_ns, restored_ns);
+  j["bound_s"] = bound;
+  j["failsafe_after_cut_s"] = delay_or_null(failsafe_at, cut_ns);
+  j["failsafe_mode_shown_after_cut_s"] = delay_or_null(shown_at, cut_ns);
+  j["gateway_link_down_after_cut_s"] = delay_or_null(lost_at, cut_ns);
+  j["gateway_link_up_after_restore_s"] = delay_or_null(back_at, restored_ns);
+  j["setpoints_sent_while_link_down"] = while_down;
+  j["datagrams_lost_to_aircraft"] = log.dropped_up;
+  j["datagrams_lost_from_aircraft"] = log.dropped_down;
+  return j;
+}
+
+}  // namespace vdt::scenario

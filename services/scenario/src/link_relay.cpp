@@ -1,0 +1,83 @@
+#include "link_relay.hpp"
+
+#include <poll.h>
+
+#include <array>
+#include <chrono>
+
+namespace vdt::scenario {
+namespace {
+namespace mav = vdt::mavlink;
+namespace mr = vdt::mavlink_router;
+
+int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+LinkRelay::LinkRelay(uint16_t aircraft_port)
+    : to_gateway_(mr::loopback(0)),
+      to_aircraft_(mr::loopback(0)),
+      aircraft_(mr::loopback(aircraft_port)),
+      thread_([this](std::stop_token s) { loop(s); }) {}
+
+RelayLog LinkRelay::log() const {
+  std::lock_guard lock(mutex_);
+  return log_;
+}
+
+void LinkRelay::loop(std::stop_token stop) {
+  std::vector<uint8_t> buf(65536);
+  std::array<pollfd, 2> fds{pollfd{to_gateway_.fd(), POLLIN, 0}, pollfd{to_aircraft_.fd(), POLLIN, 0}};
+  while (!stop.stop_requested()) {
+    if (::poll(fds.data(), fds.size(), 20) <= 0) continue;
+    for (;;) {
+      const auto r = to_gateway_.receive(buf);
+      if (r.status != mr::IoStatus::done) break;
+      gateway_ = r.from;  // the gateway's client socket; it does not move while it runs
+      from_gateway({buf.data(), r.size}, wall_ns());
+    }
+    for (;;) {
+      const auto r = to_aircraft_.receive(buf);
+      if (r.status != mr::IoStatus::done) break;
+      if (r.from != aircraft_) continue;  // like the gateway: only the aircraft's address is heard
+      from_aircraft({buf.data(), r.size}, wall_ns());
+    }
+  }
+}
+
+void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
+  const bool forward = !cut_;
+  if (forward) (void)to_aircraft_.send_to(datagram, aircraft_);
+  std::lock_guard lock(mutex_);
+  if (!forward) ++log_.dropped_up;
+  up_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
+    if (mav::decode<mav::SetPositionTargetLocalNed>(f)) {
+      if (forward) log_.setpoints_forwarded.push_back(at);
+    } else if (auto c = mav::decode<mav::CommandLong>(f)) {
+      if (auto m = mav::px4_mode_from_command(*c)) log_.mode_commands.push_back({at, *m, forward});
+    }
+  });
+}
+
+void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
+  const bool forward = !cut_ && gateway_.has_value();
+  if (forward) (void)to_gateway_.send_to(datagram, *gateway_);
+  std::lock_guard lock(mutex_);
+  if (!forward) ++log_.dropped_down;
+  down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
+    if (auto hb = mav::decode<mav::Heartbeat>(f)) {
+      const bool armed = (hb->base_mode & mav::mode_flag::safety_armed) != 0;
+      const std::pair<uint32_t, bool> now{hb->custom_mode, armed};
+      if (!last_mode_ || *last_mode_ != now) log_.aircraft_modes.push_back({at, hb->custom_mode, armed});
+      last_mode_ = now;
+    } else if (auto a = mav::decode<mav::CommandAck>(f)) {
+      log_.acks.push_back({at, a->command, a->result, forward});
+    } else if (auto t = mav::decode<mav::Statustext>(f)) {
+      log_.status_texts.push_back({at, std::string(t->text_view())});
+    }
+  });
+}
+
+}  // namespace vdt::scenario

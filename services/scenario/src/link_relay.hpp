@@ -1,0 +1,74 @@
+// The radio link of the scenario as a UDP relay between the gateway and the aircraft: it forwards every
+// datagram unchanged, can be cut (both directions lost) to play a link outage, and reads the MAVLink going
+// through so the scenario can say what actually reached the aircraft and what the aircraft did — also while
+// cut, because it still hears the aircraft's side (like a ground probe next to the aircraft).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vdt/mavlink/mavlink.hpp"
+#include "vdt/mavlink_router/udp_socket.hpp"
+
+namespace vdt::scenario {
+
+struct RelayLog {
+  struct ModeCommand {
+    int64_t wall_ns;
+    mavlink::Px4Mode mode;
+    bool forwarded;
+  };
+  struct Ack {
+    int64_t wall_ns;
+    mavlink::MavCmd command;
+    mavlink::MavResult result;
+    bool forwarded;
+  };
+  struct Mode {
+    int64_t wall_ns;
+    uint32_t custom_mode;
+    bool armed;
+  };
+  struct Text {
+    int64_t wall_ns;
+    std::string text;
+  };
+  std::vector<int64_t> setpoints_forwarded;  // SET_POSITION_TARGET_LOCAL_NED handed to the aircraft (arrival)
+  std::vector<ModeCommand> mode_commands;    // DO_SET_MODE from the gateway
+  std::vector<Ack> acks;                     // COMMAND_ACK from the aircraft
+  std::vector<Mode> aircraft_modes;          // each HEARTBEAT whose mode or armed flag changed
+  std::vector<Text> status_texts;            // STATUSTEXT from the aircraft
+  uint64_t dropped_up = 0, dropped_down = 0;  // datagrams lost while cut
+};
+
+class LinkRelay {
+ public:
+  // Listens for the gateway on 127.0.0.1 (a free port) and talks to the aircraft at 127.0.0.1:aircraft_port.
+  explicit LinkRelay(uint16_t aircraft_port);
+  uint16_t gateway_port() const { return to_gateway_.local_address().port; }
+
+  void cut() { cut_ = true; }
+  void restore() { cut_ = false; }
+  RelayLog log() const;
+
+ private:
+  void loop(std::stop_token stop);
+  void from_gateway(std::span<const uint8_t> datagram, int64_t at);
+  void from_aircraft(std::span<const uint8_t> datagram, int64_t at);
+
+  mavlink_router::UdpSocket to_gateway_, to_aircraft_;
+  mavlink_router::Ipv4Address aircraft_;
+  std::optional<mavlink_router::Ipv4Address> gateway_;
+  mavlink::StreamParser up_parser_, down_parser_;
+  std::atomic<bool> cut_{false};
+  mutable std::mutex mutex_;
+  RelayLog log_;
+  std::optional<std::pair<uint32_t, bool>> last_mode_;
+  std::jthread thread_;  // last: stops before the members it uses go
+};
+
+}  // namespace vdt::scenario

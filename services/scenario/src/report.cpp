@@ -1,0 +1,68 @@
+// The run's report: `vdt report` on the recording (plots of twin against aircraft) and the summary of what was
+// measured on the bus and at the link, with every failure named.
+#include <fstream>
+
+#include "runner.hpp"
+
+namespace vdt::scenario {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+}  // namespace
+
+void Runner::write_report(const nlohmann::json& measured) {
+  nlohmann::json j;
+  j["vehicle_id"] = cfg_.vehicle_id;
+  j["run_dir"] = run_dir_.string();
+  j["measured"] = measured;
+  j["faults"] = faults_;
+  fs::path recording;
+  if (fs::exists(run_dir_ / "recording"))
+    for (const auto& e : fs::directory_iterator(run_dir_ / "recording"))
+      if (e.path().extension() == ".mcap") recording = e.path();
+  if (recording.empty()) {
+    failures_.push_back("no recording in " + (run_dir_ / "recording").string());
+  } else {
+    j["recording"] = recording.string();
+    Child report("vdt report", bin_dir_ / "vdt", {"report", recording.string(), "--out", (run_dir_ / "report").string()},
+                 run_dir_ / "vdt-report.log");
+    const auto end = Clock::now() + 120s;
+    while (report.running() && Clock::now() < end) std::this_thread::sleep_for(50ms);
+    const auto rc = report.running() ? std::nullopt : report.exit_code();
+    if (rc != 0) failures_.push_back("vdt report failed (log " + (run_dir_ / "vdt-report.log").string() + ")");
+    j["plots"] = (run_dir_ / "report").string();
+  }
+  j["failures"] = failures_;
+  j["passed"] = failures_.empty();
+  std::ofstream(run_dir_ / "scenario_summary.json") << j.dump(2) << "\n";
+
+  std::ofstream md(run_dir_ / "scenario_summary.md");
+  const auto& m = measured;
+  const auto& lat = m["twin_to_setpoint_latency_ms"];
+  md << "# Tele-operation scenario: " << cfg_.vehicle_id << "\n\n"
+     << "| measure | value |\n|---|---|\n"
+     << "| engaged | " << m["engaged_window_s"] << " s in " << m["engaged_windows"] << " window(s) |\n"
+     << "| setpoints | " << m["setpoints"] << " |\n"
+     << "| setpoint rate (mean / lowest second / highest second) | " << m["setpoint_rate_hz"] << " / "
+     << m["setpoint_rate_min_1s_hz"] << " / " << m["setpoint_rate_max_1s_hz"] << " Hz |\n"
+     << "| twin stamp -> setpoint latency p50 / p95 / p99 / max | " << lat["p50"] << " / " << lat["p95"] << " / "
+     << lat["p99"] << " / " << lat["max"] << " ms |\n"
+     << "| position sync error RMS / max | " << m["sync_position_error_m"]["rms"] << " / "
+     << m["sync_position_error_m"]["max"] << " m |\n"
+     << "| velocity sync error RMS / max | " << m["sync_velocity_error_mps"]["rms"] << " / "
+     << m["sync_velocity_error_mps"]["max"] << " m/s |\n"
+     << "| aligned samples | " << m["sync_samples"] << " |\n\n";
+  for (const auto& f : faults_) {
+    md << "## Fault `" << f["step"].get<std::string>() << "` (" << f["fault"].get<std::string>() << ")\n\n"
+       << "| measure | value |\n|---|---|\n";
+    for (const auto& [k, v] : f.items())
+      if (k != "step" && k != "fault") md << "| " << k << " | " << v << " |\n";
+    md << "\n";
+  }
+  md << "Plots (twin against aircraft): " << (run_dir_ / "report").string() << "\n\n"
+     << (failures_.empty() ? "All parts ran and stopped cleanly.\n" : "Failures:\n");
+  for (const auto& f : failures_) md << "- " << f << "\n";
+}
+
+}  // namespace vdt::scenario

@@ -1,0 +1,114 @@
+// The scenario runner: starts every part of the tele-operation loop as its own process, watches the bus,
+// engages, flies the steps (operator commands and injected faults), disengages, stops everything in reverse
+// order and writes the report. Its pieces: runner.cpp (processes, bus, engagement), steps.cpp (the script),
+// report.cpp (summary and plots).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "child.hpp"
+#include "faults.hpp"
+#include "link_relay.hpp"
+#include "metrics.hpp"
+#include "scenario_config.hpp"
+#include "vdt/bus/writer.hpp"
+#include "vdt/runtime/service.hpp"
+
+namespace vdt::scenario {
+
+int64_t wall_ns();
+
+// What the bus tells the scenario, updated by the reader callbacks.
+struct Observed {
+  std::mutex mutex;
+  std::map<std::string, std::pair<int32_t, msg::ServiceState>> health;  // service -> (pid, state)
+  msg::LinkStatus link;
+  bool have_link = false;
+  msg::VehicleState twin, physical;
+  bool have_twin = false, have_physical = false;
+  std::vector<LinkEvent> link_events;        // each change of link up or engaged, gateway-stamped
+  std::optional<int64_t> engaged_since_ns;   // the open engaged window
+  std::vector<int64_t> setpoint_stamps;      // every ControlSetpoint's send time
+  int engage_rejections = 0;                 // engage.rejected events from the gateway
+};
+
+class Runner {
+ public:
+  Runner(runtime::ServiceContext& ctx, const ScenarioConfig& cfg, std::filesystem::path run_dir,
+         std::filesystem::path bin_dir);
+  int run();
+  void say(const std::string& line);
+  void stop_all();
+
+ private:
+  Child& start(const std::string& program, std::vector<std::string> args);
+  Child* child(const std::string& name);
+  bool all_alive();
+  template <class Pred>
+  bool wait_until(Pred pred, double timeout_s, const std::string& what);
+  int start_vehicle_sim();
+  std::filesystem::path gateway_config_for(int port);
+  bool healthy(const std::vector<std::pair<std::string, pid_t>>& services);
+  msg::EngagementState engagement();
+  void on_link_status(const msg::LinkStatus& l);
+  void progress(const std::string& step, double t);
+  void request(msg::EngagementAction action);
+  bool engage_aircraft(double timeout_s);
+  void disengage_at_end();
+
+  // steps.cpp
+  void fly(bus::Writer<msg::OperatorCommand>& commands);
+  void send_operator_command(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
+  void run_operator_step(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
+  void kill_twin(const Step& st);
+  void cut_link(const Step& st);
+  void land_aircraft(const Step& st);
+  bool pause(double seconds, const std::string& step);
+
+  // report.cpp
+  void write_report(const nlohmann::json& measured);
+
+  runtime::ServiceContext& ctx_;
+  const ScenarioConfig& cfg_;
+  std::filesystem::path run_dir_, bin_dir_;
+  std::vector<std::string> failures_;
+  std::vector<std::unique_ptr<Child>> children_;
+  std::optional<LinkRelay> relay_;
+  std::optional<bus::Writer<msg::EngagementCommand>> engage_writer_;
+  FaultBounds bounds_;
+  Observed obs_;
+  Metrics metrics_;
+  nlohmann::json faults_ = nlohmann::json::array();
+  uint32_t op_sequence_ = 0, engage_sequence_ = 0;
+  std::chrono::steady_clock::time_point t0_, last_progress_;
+};
+
+// Polls `pred` every 20 ms; false (with the failure named) if a part died, a signal came or time ran out.
+template <class Pred>
+bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!pred()) {
+    if (!all_alive()) return false;
+    if (ctx_.stop().stop_requested()) {
+      failures_.push_back("stopped by a signal while waiting for " + what);
+      return false;
+    }
+    if (std::chrono::steady_clock::now() > end) {
+      failures_.push_back("timed out after " + std::to_string(timeout_s) + " s waiting for " + what);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+}  // namespace vdt::scenario

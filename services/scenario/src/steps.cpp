@@ -1,0 +1,192 @@
+// The script: operator steps go to the twin as OperatorCommands (velocity repeated like a held stick),
+// engagement steps go to the gateway, fault steps break a part and check what the loop did about it.
+#include "runner.hpp"
+
+namespace vdt::scenario {
+namespace {
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+bool is_operator_step(StepKind k) {
+  return k == StepKind::Takeoff || k == StepKind::Velocity || k == StepKind::Hold || k == StepKind::Land;
+}
+}  // namespace
+
+void Runner::send_operator_command(bus::Writer<msg::OperatorCommand>& commands, const Step& st) {
+  msg::OperatorCommand c;
+  c.vehicle_id(cfg_.vehicle_id);
+  c.sequence_number(++op_sequence_);
+  c.stamp_ns(wall_ns());
+  c.operator_id(cfg_.operator_id);
+  c.yaw_mode(msg::YAW_MODE_HOLD);
+  switch (st.kind) {
+    case StepKind::Takeoff:
+      c.kind(msg::COMMAND_KIND_TAKEOFF);
+      c.takeoff_altitude_m(st.altitude_m);
+      break;
+    case StepKind::Velocity:
+      c.kind(msg::COMMAND_KIND_VELOCITY);
+      c.velocity_ned_mps().x(st.velocity_ned_mps[0]);
+      c.velocity_ned_mps().y(st.velocity_ned_mps[1]);
+      c.velocity_ned_mps().z(st.velocity_ned_mps[2]);
+      break;
+    case StepKind::Land: c.kind(msg::COMMAND_KIND_LAND); break;
+    default: c.kind(msg::COMMAND_KIND_HOLD); break;
+  }
+  if (!commands.write(c)) failures_.push_back("operator command " + std::to_string(op_sequence_) + " not written");
+}
+
+// Sleeps `seconds` with a progress line per second; false if a part died or a signal came.
+bool Runner::pause(double seconds, const std::string& step) {
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  auto last_progress = Clock::now();
+  while (Clock::now() < end) {
+    if (!all_alive()) return false;
+    if (ctx_.stop().stop_requested()) {
+      failures_.push_back("stopped by a signal during step " + step);
+      return false;
+    }
+    if (Clock::now() - last_progress >= 1s) {
+      progress(step, std::chrono::duration<double>(Clock::now() - t0_).count());
+      last_progress = Clock::now();
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+void Runner::run_operator_step(bus::Writer<msg::OperatorCommand>& commands, const Step& st) {
+  const auto begin = Clock::now();
+  const bool follow = engagement() == msg::ENGAGEMENT_ENGAGED;  // the aircraft is expected to follow the twin
+  auto last_send = begin - 1h;
+  auto last_progress = begin;
+  while (Clock::now() - begin < std::chrono::duration<double>(st.duration_s)) {
+    if (!all_alive() || ctx_.stop().stop_requested()) {
+      if (ctx_.stop().stop_requested()) failures_.push_back("stopped by a signal during step " + st.name);
+      return;
+    }
+    const bool repeat = st.kind == StepKind::Velocity;
+    if (last_send < begin || (repeat && Clock::now() - last_send > std::chrono::duration<double>(cfg_.command_resend_s))) {
+      send_operator_command(commands, st);
+      last_send = Clock::now();
+    }
+    if (Clock::now() - last_progress >= 1s) {
+      progress(st.name, std::chrono::duration<double>(Clock::now() - t0_).count());
+      last_progress = Clock::now();
+    }
+    bool done = false;
+    {
+      std::lock_guard lock(obs_.mutex);
+      if (st.kind == StepKind::Takeoff)
+        done = obs_.have_twin && -obs_.twin.position_ned_m().z() >= st.altitude_m - 0.2 && Clock::now() - begin > 2s;
+      // An engaged aircraft follows the twin down (the gateway hands it to AUTO.LAND at the twin's
+      // touchdown): the step is over when both are on the ground.
+      if (st.kind == StepKind::Land)
+        done = obs_.have_twin && obs_.twin.landed_state() == msg::LANDED_STATE_ON_GROUND && Clock::now() - begin > 2s &&
+               (!follow || (obs_.have_physical && obs_.physical.landed_state() == msg::LANDED_STATE_ON_GROUND));
+    }
+    if (done) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  if (st.kind == StepKind::Land) {
+    std::lock_guard lock(obs_.mutex);
+    if (obs_.twin.landed_state() != msg::LANDED_STATE_ON_GROUND)
+      failures_.push_back("the twin had not landed after " + std::to_string(st.duration_s) + " s");
+    else if (follow && obs_.physical.landed_state() != msg::LANDED_STATE_ON_GROUND)
+      failures_.push_back("the aircraft had not followed the twin to the ground after " + std::to_string(st.duration_s) + " s");
+  }
+}
+
+void Runner::kill_twin(const Step& st) {
+  Child* fd = child("flight-dynamics");
+  if (!fd || !fd->running()) {
+    failures_.push_back("step " + st.name + ": flight-dynamics is not running");
+    return;
+  }
+  const int64_t killed = wall_ns();
+  fd->kill_as_fault();
+  say("killed flight-dynamics (pid " + std::to_string(fd->pid()) + ") with SIGKILL; watching for " +
+      std::to_string(st.duration_s) + " s");
+  if (!pause(st.duration_s, st.name)) return;
+  int64_t last_twin;
+  {
+    std::lock_guard lock(obs_.mutex);
+    last_twin = obs_.twin.stamp_ns();  // nothing newer can come: the twin is dead
+  }
+  auto j = assess_twin_kill(relay_->log(), killed, last_twin, bounds_, failures_);
+  j["step"] = st.name;
+  say("fault " + st.name + ": " + j.dump());
+  faults_.push_back(j);
+}
+
+void Runner::cut_link(const Step& st) {
+  const int64_t cut = wall_ns();
+  relay_->cut();
+  say("link cut for " + std::to_string(st.duration_s) + " s");
+  const bool ok = pause(st.duration_s, st.name);
+  relay_->restore();
+  const int64_t restored = wall_ns();
+  say("link restored");
+  if (!ok) return;
+  // Time for the gateway to hear the aircraft again and say so.
+  pause(bounds_.heartbeat_period_s + bounds_.margin_s + 0.5, st.name);
+  std::vector<LinkEvent> events;
+  std::vector<int64_t> stamps;
+  {
+    std::lock_guard lock(obs_.mutex);
+    events = obs_.link_events;
+    stamps = obs_.setpoint_stamps;
+  }
+  auto j = assess_link_outage(relay_->log(), cut, restored, events, stamps, bounds_, failures_);
+  j["step"] = st.name;
+  say("fault " + st.name + ": " + j.dump());
+  faults_.push_back(j);
+}
+
+// The aircraft lands on its own (AUTO.LAND through the gateway), whatever the twin does: the way down after a
+// fault, or an operator ending a flight from the gateway.
+void Runner::land_aircraft(const Step& st) {
+  request(msg::ENGAGEMENT_ACTION_DISENGAGE_LAND);
+  const auto begin = Clock::now();
+  wait_until(
+      [&] {
+        if (Clock::now() - last_progress_ >= 1s) {
+          progress(st.name, std::chrono::duration<double>(Clock::now() - t0_).count());
+          last_progress_ = Clock::now();
+        }
+        std::lock_guard lock(obs_.mutex);
+        return Clock::now() - begin > 2s && obs_.have_physical &&
+               obs_.physical.landed_state() == msg::LANDED_STATE_ON_GROUND;
+      },
+      st.duration_s, "the aircraft to land (step " + st.name + ")");
+}
+
+void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
+  bool faulted = false;
+  for (const auto& st : cfg_.steps) {
+    say("step " + st.name + " (" + std::string(name(st.kind)) + ", up to " + std::to_string(st.duration_s) + " s)");
+    const size_t failures_before = failures_.size();
+    switch (st.kind) {
+      case StepKind::Engage:
+        if (engage_aircraft(st.duration_s)) say("engaged again");
+        break;
+      case StepKind::AircraftLand: land_aircraft(st); break;
+      case StepKind::KillTwin:
+        faulted = true;
+        kill_twin(st);
+        break;
+      case StepKind::LinkOutage:
+        faulted = true;
+        cut_link(st);
+        break;
+      default: run_operator_step(commands, st); break;
+    }
+    if (!all_alive() || ctx_.stop().stop_requested()) return;
+    if (failures_.size() > failures_before && st.kind == StepKind::Engage) return;  // the rest needs the aircraft
+  }
+  const StepKind last = cfg_.steps.back().kind;
+  if (!faulted && is_operator_step(last) && last != StepKind::Land && engagement() != msg::ENGAGEMENT_ENGAGED)
+    failures_.push_back("the aircraft was no longer engaged at the end of the script");
+}
+
+}  // namespace vdt::scenario

@@ -71,6 +71,12 @@ fixed_wing:
     roll_rate_max_deg_s: 60.0
     pitch_rate_max_deg_s: 45.0
     yaw_rate_max_deg_s: 45.0
+  navigation:
+    loiter_radius_m: 150.0        # NAV_LOITER_RAD: 25 m/s needs 23 deg of bank on it (roll limit 30 deg)
+    loiter_direction: clockwise   # clockwise | counter-clockwise, seen from above
+    velocity_deadband_mps: 1.0    # velocity commands slower than this keep the course at trim airspeed
+    target_change_m: 1.0          # a position target moved further than this is a new line
+    course_lock_deg: 5.0          # velocity mode: the line is locked once the turn to a new course is this close
   rate:
     torque_scale_nm: [20.0, 20.0, 5.0]
     derivative_cutoff_hz: 30.0
@@ -92,13 +98,16 @@ vtol:                         # PX4 tilt: 0 rotors up .. 1 rotors forward
   b_trans_dur_s: 10.0         # VT_B_TRANS_DUR
   b_trans_ramp_s: 0.5
   b_dec_mss: 2.0              # VT_B_DEC_MSS
-  b_exit_speed_mps: 6.0
+  b_dec_i: 0.1                # VT_B_DEC_I
+  b_pitch_max_deg: 17.0       # back-transition pitch-up limit (PX4: 0.3 rad, 17.2 deg)
+  b_exit_speed_mps: 6.0       # MPC_XY_CRUISE role: ground speed that ends the back transition (tilt back)
   transition_pitch_deg: 4.0
   tilt_tolerance: 0.03
 allocation:
   aileron_max_deg: 20.0
   elevator_max_deg: 20.0
   rudder_max_deg: 5.0
+  differential_tilt_max_deg: 10.0   # left-right front tilt difference for yaw (CA_SV_TL*_CT = yaw); 0 = off
   cl_delta_a: -0.167          # per rad, KP-2 AeroDB at alpha = beta = 0, 25 m/s
   cm_delta_e: -1.41
   cn_delta_r: -0.0529
@@ -112,10 +121,12 @@ lift:
   min_airspeed_mps: 3.0
 modes:
   takeoff_speed_mps: 1.5      # MPC_TKO_SPEED
+  takeoff_done_m: 0.3         # Takeoff ends in Hold within this of its altitude (PX4: AUTO.TAKEOFF -> AUTO.LOITER)
   land_speed_mps: 0.7         # MPC_LAND_SPEED
   waypoint_acceptance_m: 1.0
   default_speed_mps: 3.0
   yaw_rate_max_deg_s: 45.0
+  hold_lock_speed_mps: 0.5    # hold after a back transition: brake, lock the position below this speed
   land_detector:
     vertical_speed_max_mps: 0.25    # LNDMC_Z_VEL_MAX
     horizontal_speed_max_mps: 0.5   # LNDMC_XY_VEL_MAX

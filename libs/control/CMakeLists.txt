@@ -13,6 +13,8 @@ vdt_add_library(vdt_control
     src/allocator.cpp
     src/tecs.cpp
     src/l1_guidance.cpp
+    src/fw_navigator.cpp
+    src/back_transition_brake.cpp
     src/fw_attitude_control.cpp
     src/vtol_transition.cpp
     src/setpoint.cpp

@@ -153,6 +153,41 @@ TEST_F(FlightDynamics, FliesATakeoffAndRejectsBadCommandsWithoutApplyingThem) {
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
 }
 
+// The twin in lockstep (as fast as it can) through take-off, front transition and back transition, from
+// operator commands on the bus: every VTOL phase is announced as an Event, the back transition with why it
+// ended.
+TEST_F(FlightDynamics, TransitionsToFixedWingAndBackAnnouncingEachPhase) {
+  vdt::testing::ChildProcess fd(vdt::testing::program_path("flight-dynamics"),
+                                {"--config", write_config("  mode: lockstep\n").string()});
+  ASSERT_TRUE(eventually([&] { std::lock_guard lock(mutex_); return count_ > 0; }, 20s)) << fd.stderr_text();
+  ASSERT_TRUE(commands_->wait_for_readers(1, 10s));
+  auto takeoff = command(msg::COMMAND_KIND_TAKEOFF);
+  takeoff.takeoff_altitude_m(40.0);
+  commands_->write(takeoff);
+  ASSERT_TRUE(eventually([&] { return -last().position_ned_m().z() > 39.5 && last().flight_mode() == msg::FLIGHT_MODE_HOLD; }, 60s))
+      << "altitude " << -last().position_ned_m().z() << "\n" << fd.stderr_text();
+  auto has_event = [&](const std::string& code) -> std::optional<msg::Event> {
+    std::lock_guard lock(mutex_);
+    for (const auto& e : events_seen_)
+      if (code == e.code().c_str()) return e;
+    return std::nullopt;
+  };
+  auto to_fw = command(msg::COMMAND_KIND_TRANSITION_FW);
+  commands_->write(to_fw);
+  ASSERT_TRUE(eventually([&] { return has_event("vtol.fw").has_value(); }, 60s)) << fd.stderr_text();
+  EXPECT_TRUE(has_event("vtol.transition_to_fw").has_value());
+  EXPECT_EQ(last().vtol_phase(), msg::VTOL_PHASE_FIXED_WING);
+  auto to_mc = command(msg::COMMAND_KIND_TRANSITION_MC);
+  commands_->write(to_mc);
+  ASSERT_TRUE(eventually([&] { return has_event("vtol.mc").has_value(); }, 60s)) << fd.stderr_text();
+  EXPECT_TRUE(has_event("vtol.transition_to_mc").has_value());
+  const std::string text = has_event("vtol.mc")->text().c_str();
+  EXPECT_NE(text.find("back transition ended on speed reached"), std::string::npos) << text;
+  EXPECT_GT(-last().position_ned_m().z(), 38.0) << "no altitude lost through both transitions";
+  fd.signal(SIGTERM);
+  EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
+}
+
 TEST(FlightDynamicsConfig, BadConfigurationIsRejected) {
   const fs::path cfg = fs::path(::testing::TempDir()) / "fd-bad.yaml";
   std::ofstream(cfg) << "flight_dynamics:\n  aerodb: x.json\n  state_rate_hz: 5000\n  vehicles: []\n";

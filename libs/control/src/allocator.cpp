@@ -14,12 +14,15 @@ constexpr int kRowX = 3;
 constexpr int kRowZ = 4;
 
 // PX4 ControlAllocationSequentialDesaturation::computeDesaturationGain: the shift along d that brings the
-// largest violations of both bounds back (sum of the most negative and most positive needed gains).
+// largest violations of both bounds back (sum of the most negative and most positive needed gains). The
+// differential tilt step is left out: its bounds move with the servos every cycle, and a shift of the
+// collective or the yaw to honour them would trade real moments for a small servo step (it is clipped alone).
 double desaturation_gain(const ActuatorVector& u, const ActuatorVector& d, const ActuatorVector& lo,
                          const ActuatorVector& hi) {
   double k_min = 0.0;
   double k_max = 0.0;
   for (int i = 0; i < kActuators; ++i) {
+    if (i == kDifferentialTilt) continue;
     if (std::fabs(d[i]) < 1e-9) continue;
     if (u[i] < lo[i]) {
       const double k = (lo[i] - u[i]) / d[i];
@@ -48,12 +51,26 @@ double desaturate(ActuatorVector& u, const ActuatorVector& d, const ActuatorVect
   return total;
 }
 
+// The largest g in [0, 1] with u + g d inside the bounds (the tilt step not counted); 0 if u is outside
+// already.
+double feasible_fraction(const ActuatorVector& u, const ActuatorVector& d, const ActuatorVector& lo,
+                         const ActuatorVector& hi) {
+  double g = 1.0;
+  for (int i = 0; i < kActuators; ++i) {
+    if (i == kDifferentialTilt || std::fabs(d[i]) < 1e-12) continue;
+    const double room = d[i] > 0.0 ? hi[i] - u[i] : lo[i] - u[i];
+    g = std::min(g, std::max(0.0, room / d[i]));
+  }
+  return g;
+}
+
 }  // namespace
 
 void AllocatorParams::validate() const {
   require_in("allocation.aileron_max_deg", aileron_max_rad, 0.0, 0.5);
   require_in("allocation.elevator_max_deg", elevator_max_rad, 0.0, 0.5);
   require_in("allocation.rudder_max_deg", rudder_max_rad, 0.0, 0.5);
+  require_in("allocation.differential_tilt_max_deg", differential_tilt_max_rad, 0.0, 0.5);
   require_in("allocation.cl_delta_a", cl_delta_a, -5.0, 5.0);
   require_in("allocation.cm_delta_e", cm_delta_e, -10.0, 10.0);
   require_in("allocation.cn_delta_r", cn_delta_r, -5.0, 5.0);
@@ -67,14 +84,38 @@ ControlAllocator::ControlAllocator(const AllocatorParams& p, const propulsion::P
       propulsion_(propulsion),
       propeller_(propulsion.propeller),
       motor_(propulsion.motor, propeller_.referenceOmega()),
-      max_thrust_n_(propeller_.loads(propeller_.referenceOmega(), 0.0, propulsion.propeller.reference_density_kgm3)
-                        .thrust_n),
-      km_(propeller_.referenceTorque() / max_thrust_n_) {
+      max_thrust_n_(
+          propeller_.loads(propeller_.referenceOmega(), 0.0, propulsion.propeller.reference_density_kgm3)
+              .thrust_n),
+      km_(propeller_.referenceTorque() / max_thrust_n_),
+      tilt_step_rad_(propulsion.tilt_actuators[0].rate_limit_rad_s *
+                     propulsion.tilt_actuators[0].time_constant_s) {
   p_.validate();
   propulsion_.validate();
 }
 
-Effectiveness ControlAllocator::effectiveness(const std::array<double, 2>& tilt, double qbar) const {
+std::array<double, 2> ControlAllocator::split_tilt(double collective, double differential) {
+  constexpr double kStop = 1.5707963267948966;
+  const double half = 0.5 * std::clamp(differential, -kStop, kStop);
+  double left = collective - half;
+  double right = collective + half;
+  // The difference yaws, the common part is the transition's: near a stop both move away from it together.
+  const double over = std::max(left, right) - kStop;
+  if (over > 0.0) {
+    left -= over;
+    right -= over;
+  }
+  const double under = -std::min(left, right);
+  if (under > 0.0) {
+    left += under;
+    right += under;
+  }
+  return {left, right};
+}
+
+Effectiveness ControlAllocator::effectiveness(const std::array<double, 2>& tilt, double qbar,
+                                              const std::array<double, 2>& front_thrust_n,
+                                              double differential_tilt_rad) const {
   Effectiveness b = Effectiveness::Zero();
   for (int i = 0; i < 4; ++i) {
     const auto& g = propulsion_.rotors[static_cast<std::size_t>(i)];
@@ -85,6 +126,17 @@ Effectiveness ControlAllocator::effectiveness(const std::array<double, 2>& tilt,
     b.block<3, 1>(0, i) = max_thrust_n_ * (g.position_m.cross(a) - sigma * km_ * a);
     b(kRowX, i) = max_thrust_n_ * a.x();
     b(kRowZ, i) = max_thrust_n_ * a.z();
+    if (g.tilt_actuator < 0) continue;
+    // Differential tilt, linearised: left delta_t = collective - d/2, right + d/2 (d > 0 turns the left
+    // thrust forward and the right one up: nose right). Column = T * d(r x a - sigma k_M a; a)/d(delta_t) *
+    // (-+ d/2).
+    const double thrust = front_thrust_n[g.tilt_actuator == propulsion::kTiltLeft ? 0 : 1];
+    const double side = g.tilt_actuator == propulsion::kTiltLeft ? -0.5 : 0.5;
+    const Eigen::Vector3d da = g.axisRate(t, 1.0);
+    b.block<3, 1>(0, kDifferentialTilt) +=
+        side * differential_tilt_rad * thrust * (g.position_m.cross(da) - sigma * km_ * da);
+    b(kRowX, kDifferentialTilt) += side * differential_tilt_rad * thrust * da.x();
+    b(kRowZ, kDifferentialTilt) += side * differential_tilt_rad * thrust * da.z();
   }
   const double q = std::max(0.0, qbar) * p_.wing_area_m2;
   b(0, 4) = q * p_.span_m * p_.cl_delta_a * p_.aileron_max_rad;
@@ -112,14 +164,32 @@ double ControlAllocator::throttle_for_thrust(double thrust_n, double inflow, dou
 
 AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const VehicleState& s) const {
   AllocationResult out;
+  const double diff_max = std::clamp(r.differential_tilt_share, 0.0, 1.0) * p_.differential_tilt_max_rad;
+  // The rotor columns sit at the tilts the rotors have (measured; else the last command; else this one).
   std::array<double, 2> tilt = r.tilt_command_rad;
   for (std::size_t k = 0; k < 2; ++k) {
-    if (std::isfinite(s.tilt_rad[k])) tilt[k] = s.tilt_rad[k];
+    if (std::isfinite(s.tilt_rad[k])) {
+      tilt[k] = s.tilt_rad[k];
+    } else if (std::isfinite(r.previous_tilt_rad[k])) {
+      tilt[k] = r.previous_tilt_rad[k];
+    }
   }
+  // The differential tilt is allocated as a step from where the servos are, no larger than they travel in one
+  // time constant: the yaw the allocator counts on is then what the rotors give now plus what the servos can
+  // add soon. An absolute command behind a 15 deg/s servo is a moment that arrives late and reverses late
+  // (a hover yaw step overshot 55 deg that way). A sustained yaw walks the tilt out step by step and the
+  // differential thrust hands the moment over to it.
+  const double present_diff = tilt[1] - tilt[0];
+  const double step = diff_max > 0.0 ? std::min(diff_max, tilt_step_rad_) : 0.0;
   const Eigen::Vector3d v_air = s.air_velocity();
   const double rho = s.air_density_kgm3 > 0.0 ? s.air_density_kgm3 : 1.225;
   const double qbar = 0.5 * rho * v_air.squaredNorm();
-  Effectiveness b = effectiveness(tilt, qbar);
+  std::array<double, 2> front = r.front_thrust_n;
+  for (double& f : front) {
+    if (!std::isfinite(f)) f = 0.25 * std::max(0.0, -r.force_z_n);
+    f = std::max(0.0, f);
+  }
+  Effectiveness b = effectiveness(tilt, qbar, front, step);
   if (r.rear_rotor_limit <= 1e-6) {
     // Stopped rotors are not actuators: left in, the pseudo-inverse would lean on them and lose the moment.
     b.col(propulsion::kRearLeft).setZero();
@@ -129,7 +199,11 @@ AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const Ve
   out.demanded << r.torque_nm, r.force_x_n, r.force_z_n;
   Eigen::Matrix<double, 5, 1> w;
   w << 1.0, 1.0, 1.0, std::clamp(r.weight_x, 0.0, 1.0), std::clamp(r.weight_z, 0.0, 1.0);
-  const Effectiveness wb = w.asDiagonal() * b;
+  Effectiveness wb = w.asDiagonal() * b;
+  // The differential tilt is no part of the least-norm solve: it steps in where the rotors' yaw runs out and
+  // hands the moment back when they have room (below). In the solve it would share every yaw transient, and a
+  // 15 deg/s servo reverses too late for that.
+  wb.col(kDifferentialTilt).setZero();
   Eigen::JacobiSVD<Eigen::Matrix<double, 5, kActuators>> svd(wb, Eigen::ComputeFullU | Eigen::ComputeFullV);
   svd.setThreshold(1e-3);
   const Eigen::Matrix<double, kActuators, 5> pinv =
@@ -142,8 +216,13 @@ AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const Ve
   const double v_ratio = bus_v / propulsion_.motor.reference_voltage_v;
   const double upper = std::min(1.0, v_ratio * v_ratio * rho / propulsion_.propeller.reference_density_kgm3);
   ActuatorVector lo, hi;
-  lo << 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0;
-  hi << upper, upper, upper, upper, 1.0, 1.0, 1.0;
+  double step_lo = 0.0, step_hi = 0.0;
+  if (step > 0.0) {
+    step_lo = std::clamp((-diff_max - present_diff) / step, -1.0, 1.0);
+    step_hi = std::clamp((diff_max - present_diff) / step, -1.0, 1.0);
+  }
+  lo << 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0, step_lo;
+  hi << upper, upper, upper, upper, 1.0, 1.0, 1.0, step_hi;
   const double rear = std::clamp(r.rear_rotor_limit, 0.0, 1.0) * upper;
   hi[propulsion::kRearLeft] = rear;
   hi[propulsion::kRearRight] = rear;
@@ -155,14 +234,39 @@ AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const Ve
   const ActuatorVector d_z = pinv.col(kRowZ);
   const ActuatorVector d_x = pinv.col(kRowX);
   const ActuatorVector d_yaw = pinv.col(2);
+  // Yaw left free in this first solve (the least-norm one over every yaw): with the front rotors tilted apart
+  // the collective itself yaws, and a solve for zero yaw would unbalance the rotors to cancel it.
+  u -= (d_yaw.dot(u) / std::max(d_yaw.squaredNorm(), 1e-12)) * d_yaw;
   constexpr double kFree = 1e9;
   desaturate(u, d_z, lo, hi, -kFree, kFree);
   const double fx = r.force_x_n;
   desaturate(u, d_x, lo, hi, fx > 0.0 ? -fx : 0.0, fx > 0.0 ? 0.0 : -fx);  // only reduce |Fx|
   desaturate(u, d_z, lo, hi, -kFree, kFree);
-  const double mz = r.torque_nm.z();
+  // The yaw still missing (the demand less what the rest already yaws), reduced if need be, never reversed.
+  const double mz = r.torque_nm.z() - b.row(2).dot(u);
   u += mz * d_yaw;
-  desaturate(u, d_yaw, lo, hi, mz > 0.0 ? -mz : 0.0, mz > 0.0 ? 0.0 : -mz);  // reduce yaw, never reverse it
+  desaturate(u, d_yaw, lo, hi, mz > 0.0 ? -mz : 0.0, mz > 0.0 ? 0.0 : -mz);
+  // What the rotors could not give of the yaw, the tilt servos make up as far as their next step goes; when
+  // the rotors have yaw to spare the tilt steps back toward zero and they take its moment over.
+  const double b_tilt_yaw = b(2, kDifferentialTilt);
+  if (std::fabs(b_tilt_yaw) > 1e-9) {
+    const double missing = r.torque_nm.z() - b.row(2).dot(u);
+    const double tol = 1e-3 + 1e-3 * std::fabs(r.torque_nm.z());
+    double du = 0.0;
+    if (std::fabs(missing) > tol) {
+      du = std::clamp(missing / b_tilt_yaw, lo[kDifferentialTilt], hi[kDifferentialTilt]);
+    } else if (std::fabs(present_diff) > 1e-9) {
+      du = std::clamp(-present_diff / step, lo[kDifferentialTilt], hi[kDifferentialTilt]);
+      const ActuatorVector take_over = (-du * b_tilt_yaw) * d_yaw;
+      const double g = feasible_fraction(u, take_over, lo, hi);
+      du *= g;
+      u += g * take_over;
+    }
+    u[kDifferentialTilt] = du;
+    // Its small roll and pitch side effects are taken out again (those axes come first).
+    const Eigen::Vector3d side = du * b.block<3, 1>(0, kDifferentialTilt);
+    u -= side.x() * pinv.col(0) + side.y() * pinv.col(1);
+  }
   desaturate(u, d_z, lo, hi, -kFree, kFree);
   u = u.cwiseMax(lo).cwiseMin(hi);
   out.actuators = u;
@@ -183,7 +287,11 @@ AllocationResult ControlAllocator::allocate(const AllocationRequest& r, const Ve
     out.thrust_n[static_cast<std::size_t>(i)] = thrust;
     out.inputs.throttle[static_cast<std::size_t>(i)] = throttle_for_thrust(thrust, inflow, rho, bus_v);
   }
-  out.inputs.tilt_rad = r.tilt_command_rad;
+  const double collective = 0.5 * (r.tilt_command_rad[0] + r.tilt_command_rad[1]);
+  out.inputs.tilt_rad =
+      step > 0.0 ? split_tilt(collective,
+                              std::clamp(present_diff + u[kDifferentialTilt] * step, -diff_max, diff_max))
+                 : r.tilt_command_rad;
   out.inputs.aileron_rad = u[4] * p_.aileron_max_rad;
   out.inputs.elevator_rad = u[5] * p_.elevator_max_rad;
   out.inputs.rudder_rad = u[6] * p_.rudder_max_rad;

@@ -39,6 +39,8 @@ FlightController::FlightController(const ControlGains& gains, const propulsion::
       mc_rate_(gains.mc.rate, "multicopter.rate"),
       tecs_(gains.fw.tecs),
       l1_(gains.fw.l1),
+      navigator_(gains.fw.navigation, gains.fw.tecs, gains.fw.l1),
+      brake_(gains.vtol),
       fw_attitude_(gains.fw.attitude),
       fw_rate_(gains.fw.rate, "fixed_wing.rate"),
       vtol_(gains.vtol),
@@ -46,7 +48,6 @@ FlightController::FlightController(const ControlGains& gains, const propulsion::
       land_(gains.modes.land_detector),
       total_max_thrust_n_(4.0 * allocator_.max_static_thrust_n()) {
   gains_.validate();
-  fw_airspeed_sp_ = gains_.fw.tecs.airspeed_trim_mps;
 }
 
 bool FlightController::arm() {
@@ -77,6 +78,9 @@ void FlightController::start_airborne() {
 void FlightController::set_mode(FlightMode m) {
   status_.mode = m;
   capture_pending_ = true;
+  fw_entry_pending_ = true;
+  fw_entry_altitude_ = kNaN;
+  hold_brake_ = false;
 }
 
 void FlightController::hold() { set_mode(FlightMode::kHold); }
@@ -85,11 +89,22 @@ void FlightController::takeoff(double altitude_m) {
   if (!std::isfinite(altitude_m) || altitude_m <= 0.0) {
     throw CommandError("takeoff", "altitude must be a positive number of metres");
   }
+  if (vtol_.state() != VtolState::kMultirotor) {
+    throw CommandError("takeoff",
+                       std::string("refused in ") + std::string(name(vtol_.state())) +
+                           ": the vehicle is flying on its wing; climb with set_velocity or go_to");
+  }
   takeoff_altitude_ = altitude_m;
   set_mode(FlightMode::kTakeoff);
 }
 
-void FlightController::land() { set_mode(FlightMode::kLand); }
+void FlightController::land() {
+  set_mode(FlightMode::kLand);
+  fw_request_pending_ = false;
+  // PX4 VTOL land: a fixed-wing vehicle transitions back first and lands as a multicopter where that ends.
+  if (vtol_.state() == VtolState::kFixedWing || vtol_.state() == VtolState::kTransitionToFw)
+    mc_request_pending_ = true;
+}
 
 void FlightController::set_velocity(const VelocityCommand& c) {
   if (!c.velocity_ned.allFinite() || !std::isfinite(c.yaw_rate_rad_s)) {
@@ -97,7 +112,6 @@ void FlightController::set_velocity(const VelocityCommand& c) {
   }
   velocity_cmd_ = c;
   if (status_.mode != FlightMode::kVelocity) set_mode(FlightMode::kVelocity);
-  if (std::isfinite(c.yaw_rad)) yaw_sp_ = c.yaw_rad;
 }
 
 void FlightController::go_to(const PositionCommand& c) {
@@ -126,12 +140,15 @@ void FlightController::set_offboard(const OffboardSetpoint& s) {
 
 bool FlightController::transition_to_fw() {
   if (!status_.armed || land_.landed()) return false;
+  if (status_.mode == FlightMode::kTakeoff || status_.mode == FlightMode::kLand)
+    return false;  // PX4 denies both
   if (vtol_.state() != VtolState::kMultirotor) return vtol_.state() != VtolState::kTransitionToMc;
   fw_request_pending_ = true;
   return true;
 }
 
 bool FlightController::transition_to_mc() {
+  fw_request_pending_ = false;  // a front transition asked for but not yet begun is called off
   if (vtol_.state() == VtolState::kMultirotor) return true;
   mc_request_pending_ = true;
   return true;
@@ -159,8 +176,13 @@ vehicle::Kp2Inputs FlightController::idle_output() {
 void FlightController::update_yaw(double yaw_cmd, double yaw_rate_cmd, double dt) {
   const double rate_max = gains_.modes.yaw_rate_max;
   if (std::isfinite(yaw_cmd)) {
-    yaw_sp_ = wrap_pi(yaw_cmd);
-    yaw_rate_ff_ = 0.0;
+    // A heading is approached at no more than the yaw-rate limit (PX4 MPC_YAWRAUTO_MAX), with that rate as
+    // feed-forward: a step straight into the attitude loop asks for 200 deg/s, which the differential tilt
+    // (a 15 deg/s servo) would have to reverse late (a 90 deg step peaked at 134 deg that way, 97 slewed).
+    const double error = wrap_pi(yaw_cmd - yaw_sp_);
+    const double step = std::clamp(error, -rate_max * dt, rate_max * dt);
+    yaw_sp_ = wrap_pi(yaw_sp_ + step);
+    yaw_rate_ff_ = std::fabs(error) > rate_max * dt ? step / dt : 0.0;
   } else {
     yaw_rate_ff_ = std::isfinite(yaw_rate_cmd) ? std::clamp(yaw_rate_cmd, -rate_max, rate_max) : 0.0;
     yaw_sp_ = wrap_pi(yaw_sp_ + yaw_rate_ff_ * dt);
@@ -176,13 +198,30 @@ FlightController::McSetpoint FlightController::mode_setpoint(const VehicleState&
   const auto& m = gains_.modes;
   switch (status_.mode) {
     case FlightMode::kHold:
+      // After a back transition the vehicle still moves at the exit speed: it stops first and holds where it
+      // stopped (PX4 brakes before the position lock) instead of flying back to where the transition ended.
+      if (hold_brake_ && s.velocity_ned.head<2>().norm() < m.hold_lock_speed_mps) {
+        hold_position_.head<2>() = s.position_ned.head<2>();
+        hold_brake_ = false;
+      }
       sp.position = hold_position_;
+      if (hold_brake_) {
+        sp.position.head<2>().setConstant(kNaN);
+        sp.velocity = Eigen::Vector3d(0.0, 0.0, kNaN);
+      }
       update_yaw(kNaN, 0.0, dt);
       break;
     case FlightMode::kTakeoff: {
       sp.position = Eigen::Vector3d(hold_position_.x(), hold_position_.y(), home_.z() - takeoff_altitude_);
       sp.z_up_limit = m.takeoff_speed_mps;
       update_yaw(kNaN, 0.0, dt);
+      // PX4 AUTO.TAKEOFF ends in Hold at the take-off point: from there a transition (denied in Takeoff) or any
+      // other mode may follow.
+      if (std::fabs(s.position_ned.z() - sp.position.z()) < m.takeoff_done_m && std::fabs(s.velocity_ned.z()) < 0.3) {
+        set_mode(FlightMode::kHold);
+        hold_position_ = sp.position;
+        capture_pending_ = false;
+      }
       break;
     }
     case FlightMode::kLand:
@@ -232,11 +271,46 @@ double FlightController::wing_lift_body_z(const VehicleState& s) const {
   return -lift * std::cos(alpha);  // lift acts along -z of the wind axes
 }
 
-void FlightController::capture_fw_line(const VehicleState& s, double course) {
-  fw_origin_ = s.position_ned.head<2>();
-  fw_course_ = course;
-  fw_altitude_ = -s.position_ned.z();
-  fw_line_valid_ = true;
+double FlightController::turn_pitch_offset(const VehicleState& s, double roll) const {
+  // A banked wing must lift 1 / cos(roll) times the weight: the extra angle of attack up front, so that TECS
+  // does not first have to lose altitude to find it (PX4 does the same through the TECS load factor).
+  const double qs =
+      0.5 * s.air_density_kgm3 * s.air_velocity().squaredNorm() * gains_.allocation.wing_area_m2;
+  if (qs < 1.0 || !(gains_.lift.cl_alpha > 0.0)) return 0.0;
+  const double load_factor = 1.0 / std::max(0.5, std::cos(roll));
+  return (load_factor - 1.0) * gains_.fw.tecs.mass_kg * kG / (qs * gains_.lift.cl_alpha);
+}
+
+double FlightController::ground_course(const VehicleState& s) const {
+  return s.velocity_ned.head<2>().norm() > 3.0 ? std::atan2(s.velocity_ned.y(), s.velocity_ned.x()) : s.yaw();
+}
+
+FwSetpoint FlightController::fw_mode_setpoint(const VehicleState& s, double dt) {
+  if (fw_entry_pending_) {
+    navigator_.enter(s, ground_course(s), fw_entry_altitude_);
+    fw_entry_pending_ = false;
+    fw_entry_altitude_ = kNaN;
+  }
+  switch (status_.mode) {
+    case FlightMode::kHold:
+    case FlightMode::kTakeoff:  // refused in FW; a takeoff still running when FW is reached holds
+      return navigator_.hold();
+    case FlightMode::kLand:  // the back transition is on its way (land())
+      return navigator_.locked_line();
+    case FlightMode::kVelocity:
+      return navigator_.velocity(velocity_cmd_.velocity_ned, velocity_cmd_.yaw_rate_rad_s, s, dt);
+    case FlightMode::kPosition:
+      return navigator_.fly_to(position_cmd_.position_ned, position_cmd_.speed_mps, s);
+    case FlightMode::kWaypoints:
+      return navigator_.waypoints(waypoints_.waypoints_ned, status_.waypoint_index, waypoints_.speed_mps, s);
+    case FlightMode::kOffboard:
+      if (std::isfinite(offboard_.position_ned.x()) && std::isfinite(offboard_.position_ned.y())) {
+        return navigator_.fly_to(offboard_.position_ned, kNaN, s);
+      }
+      // Velocity only (acceleration-only setpoints have no fixed-wing meaning: course and altitude are kept).
+      return navigator_.velocity(offboard_.velocity_ned, offboard_.yaw_rate_rad_s, s, dt);
+  }
+  return navigator_.hold();
 }
 
 vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
@@ -276,19 +350,30 @@ vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
   last_airspeed_ = airspeed;
   const double ground_speed = s.velocity_ned.head<2>().norm();
 
+  // Horizontal acceleration for the back-transition brake: the state's, else the filtered velocity
+  // difference.
+  if (s.acceleration_ned.allFinite()) {
+    acceleration_ne_ = s.acceleration_ned.head<2>();
+  } else if (last_velocity_ne_.allFinite()) {
+    acceleration_ne_ +=
+        lowpass_alpha(dt, 2.0) * ((s.velocity_ned.head<2>() - last_velocity_ne_) / dt - acceleration_ne_);
+  }
+  last_velocity_ne_ = s.velocity_ned.head<2>();
+
   if (fw_request_pending_) {
     fw_request_pending_ = false;
     if (vtol_.request_fixed_wing(t)) {
-      const double course = ground_speed > 3.0 ? std::atan2(s.velocity_ned.y(), s.velocity_ned.x()) : s.yaw();
-      capture_fw_line(s, course);
-      fw_airspeed_sp_ = gains_.fw.tecs.airspeed_trim_mps;
+      navigator_.enter(s, ground_course(s));  // the front transition flies straight on at this altitude
+      fw_entry_pending_ = true;               // and the mode takes over once in fixed wing
       tecs_.reset();
     }
   }
   if (mc_request_pending_) {
     mc_request_pending_ = false;
+    if (vtol_.state() != VtolState::kMultirotor && vtol_.state() != VtolState::kTransitionToMc) {
+      navigator_.enter(s, ground_course(s));  // brake along the present track, hold this altitude
+    }
     vtol_.request_multirotor(t);
-    back_velocity_ = s.velocity_ned;
     velocity_.reset();
   }
   const double measured_tilt = std::isfinite(s.tilt_rad[0]) && std::isfinite(s.tilt_rad[1])
@@ -300,13 +385,38 @@ vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
   status_.mc_weight = sched.mc_weight;
   status_.tilt_px4 = sched.tilt_px4;
   if (vs == VtolState::kMultirotor && last_vtol_ != VtolState::kMultirotor) {
-    set_mode(FlightMode::kHold);  // a finished back transition holds where it ends
+    // A finished back transition lands or flies on to its targets as a multicopter; velocity (a fixed-wing
+    // course and airspeed) and hold become a hold where it ends.
+    const FlightMode m = status_.mode;
+    const bool keep = m == FlightMode::kLand || m == FlightMode::kPosition || m == FlightMode::kWaypoints ||
+                      m == FlightMode::kOffboard;
+    set_mode(keep ? m : FlightMode::kHold);
+    hold_brake_ = !keep;
     yaw_sp_ = s.yaw();
     fw_rate_.reset();
+    velocity_.reset();  // charged by a braking it did not steer
+    status_.back_transition_end = vtol_.back_transition_end();
+    status_.back_transition_s = vtol_.back_transition_duration_s();
+  }
+  if (vs == VtolState::kTransitionToMc && last_vtol_ != VtolState::kTransitionToMc) brake_.reset();
+  if (vs == VtolState::kFixedWing && last_vtol_ != VtolState::kFixedWing) {
+    // The mode takes over at the altitude the transition held, not at what phase 2 happened to leave.
+    fw_entry_pending_ = true;
+    fw_entry_altitude_ = navigator_.locked_line().altitude_m;
   }
   last_vtol_ = vs;
 
-  McSetpoint sp = mode_setpoint(s, dt);
+  const bool fw_active = vs != VtolState::kMultirotor;
+  // In transitions and fixed wing the multicopter mode setpoint is not flown (only the altitude, below).
+  McSetpoint sp = fw_active ? McSetpoint{} : mode_setpoint(s, dt);
+  FwSetpoint fw_sp;
+  if (vs == VtolState::kFixedWing) {
+    fw_sp = fw_mode_setpoint(s, dt);
+  } else if (fw_active) {
+    fw_sp = navigator_.locked_line();
+  }
+  status_.fw_setpoint = fw_sp;
+  if (!fw_active) status_.cross_track_m = 0.0;
   // Landed: spool only when the setpoint leads up (PX4 offboard / takeoff rule).
   if (land_.landed()) {
     const bool up = (std::isfinite(sp.position.z()) && sp.position.z() < s.position_ned.z() - 0.2) ||
@@ -321,13 +431,12 @@ vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
     }
   }
 
-  const bool fw_active = vs != VtolState::kMultirotor;
   // Multicopter part: position/velocity/thrust (the vertical channel runs in every state but FW).
   Eigen::Vector3d mc_pos_sp = sp.position;
   Eigen::Vector3d mc_vel_ff = sp.velocity;
   if (fw_active) {
     // Transitions: only the altitude is held by the multicopter loops; the horizontal path is the line.
-    mc_pos_sp = Eigen::Vector3d(kNaN, kNaN, -fw_altitude_);
+    mc_pos_sp = Eigen::Vector3d(kNaN, kNaN, -fw_sp.altitude_m);
     mc_vel_ff = Eigen::Vector3d(kNaN, kNaN, 0.0);
   }
   Eigen::Vector3d vel_sp = position_.update(mc_pos_sp, mc_vel_ff, s.position_ned, sp.xy_speed_limit);
@@ -359,27 +468,32 @@ vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
   double fw_thrust_n = 0.0;
   double roll_sp = 0.0, pitch_sp = 0.0;
   if (fw_active) {
-    if (!fw_line_valid_) capture_fw_line(s, s.yaw());
-    const L1Output l1 = l1_.follow_line(fw_origin_, fw_course_, s.position_ned.head<2>(), s.velocity_ned.head<2>());
+    const Eigen::Vector2d pos = s.position_ned.head<2>();
+    const Eigen::Vector2d vel = s.velocity_ned.head<2>();
+    const L1Output l1 = fw_sp.kind == FwPathKind::kLoiter
+                            ? l1_.loiter(fw_sp.point, fw_sp.radius_m, fw_sp.direction, pos, vel)
+                            : l1_.follow_line(fw_sp.point, fw_sp.course_rad, pos, vel);
     status_.cross_track_m = l1.cross_track_m;
     const bool tecs_active = vs == VtolState::kFixedWing || vtol_.in_phase2();
-    const TecsOutput te = tecs_.update(fw_altitude_, fw_airspeed_sp_, height, -s.velocity_ned.z(), airspeed,
-                                       airspeed_rate_, dt, vs == VtolState::kFixedWing ? -1.0 : 0.0);
+    const TecsOutput te =
+        tecs_.update(fw_sp.altitude_m, fw_sp.airspeed_mps, height, -s.velocity_ned.z(), airspeed,
+                     airspeed_rate_, dt, vs == VtolState::kFixedWing ? -1.0 : 0.0, fw_sp.climb_rate_mps);
     if (!tecs_active) tecs_.reset();
     fw_thrust_n = te.thrust_n * sched.fw_thrust_scale;
     roll_sp = l1.roll_rad;
-    const double fw_share = 1.0 - sched.mc_weight;
     if (vs == VtolState::kTransitionToMc) {
-      // Multicopter attitude from the braking thrust vector, roll from the line.
+      // PX4 back transition: pitch up as far as the deceleration needs (brake), roll from the multicopter's
+      // lateral correction blended with the line's; the rotors hold the altitude.
       const Eigen::Vector3d e = dynamics::euler_from_quaternion(q_sp);
-      pitch_sp = e.y();
+      pitch_sp = brake_.update(vel, acceleration_ne_, dt);
       roll_sp = sched.mc_weight * e.x() + (1.0 - sched.mc_weight) * l1.roll_rad;
     } else {
-      (void)fw_share;
       pitch_sp = sched.pitch_sp + sched.tecs_pitch_share * te.pitch_rad;
+      if (vs == VtolState::kFixedWing) pitch_sp += turn_pitch_offset(s, roll_sp);
     }
     yaw_sp_ = s.yaw();
-    q_sp = dynamics::quaternion_from_euler(roll_sp, pitch_sp, vs == VtolState::kTransitionToMc ? fw_course_ : s.yaw());
+    q_sp = dynamics::quaternion_from_euler(roll_sp, pitch_sp,
+                                           vs == VtolState::kTransitionToMc ? fw_sp.course_rad : s.yaw());
   }
   status_.attitude_sp = q_sp;
 
@@ -416,6 +530,10 @@ vehicle::Kp2Inputs FlightController::update(const VehicleState& s, double dt) {
   const double tilt = propulsion::tiltFromPx4(sched.tilt_px4);
   req.tilt_command_rad = {tilt, tilt};
   req.rear_rotor_limit = sched.rear_limit;
+  req.differential_tilt_share = sched.differential_tilt_share;
+  req.front_thrust_n = {status_.allocation.thrust_n[propulsion::kFrontLeft],
+                        status_.allocation.thrust_n[propulsion::kFrontRight]};
+  req.previous_tilt_rad = status_.allocation.inputs.tilt_rad;
   status_.allocation = allocator_.allocate(req, s);
   saturation_ = status_.allocation.saturation;
 

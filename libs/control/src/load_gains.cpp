@@ -56,10 +56,12 @@ void WingLiftParams::validate() const {
 
 void ModeParams::validate() const {
   require_in("modes.takeoff_speed_mps", takeoff_speed_mps, 0.1, 10.0);
+  require_in("modes.takeoff_done_m", takeoff_done_m, 0.01, 10.0);
   require_in("modes.land_speed_mps", land_speed_mps, 0.1, 5.0);
   require_in("modes.waypoint_acceptance_m", waypoint_acceptance_m, 0.05, 100.0);
   require_in("modes.default_speed_mps", default_speed_mps, 0.1, 50.0);
   require_in("modes.yaw_rate_max_deg_s", yaw_rate_max, 0.0, 10.0);
+  require_in("modes.hold_lock_speed_mps", hold_lock_speed_mps, 0.01, 10.0);
   land_detector.validate();
 }
 
@@ -72,6 +74,7 @@ void ControlGains::validate() const {
   fw.tecs.validate();
   fw.l1.validate();
   fw.attitude.validate();
+  fw.navigation.validate();
   fw.rate.validate("fixed_wing.rate");
   vtol.validate();
   allocation.validate();
@@ -169,6 +172,19 @@ ControlGains load_control_gains(const Node& root) {
     deg(n, "yaw_rate_max_deg_s", p.yaw_rate_max, 0.0, 1000.0);
   }
   read_rate(sub(fw, "rate"), g.fw.rate);
+  {
+    const auto n = sub(fw, "navigation");
+    auto& p = g.fw.navigation;
+    num(n, "loiter_radius_m", p.loiter_radius_m, 10.0, 5000.0);
+    if (n && n->has("loiter_direction")) {
+      const std::string d = n->get_choice("loiter_direction", {"clockwise", "counter-clockwise"});
+      p.loiter_direction =
+          d == "clockwise" ? LoiterDirection::kClockwise : LoiterDirection::kCounterClockwise;
+    }
+    num(n, "velocity_deadband_mps", p.velocity_deadband_mps, 0.0, 10.0);
+    num(n, "target_change_m", p.target_change_m, 0.01, 1000.0);
+    deg(n, "course_lock_deg", p.course_lock_rad, 0.0, 45.0);
+  }
 
   {
     const auto n = sub(r, "vtol");
@@ -187,6 +203,8 @@ ControlGains load_control_gains(const Node& root) {
     num(n, "b_trans_dur_s", p.b_trans_dur_s, 0.1, 120.0);
     num(n, "b_trans_ramp_s", p.b_trans_ramp_s, 0.0, 30.0);
     num(n, "b_dec_mss", p.b_dec_mss, 0.1, 10.0);
+    num(n, "b_dec_i", p.b_dec_i, 0.0, 10.0);
+    deg(n, "b_pitch_max_deg", p.b_pitch_max_rad, 0.0, 34.0);
     num(n, "b_exit_speed_mps", p.b_exit_speed_mps, 0.0, 30.0);
     deg(n, "transition_pitch_deg", p.transition_pitch_rad, -15.0, 15.0);
     num(n, "tilt_tolerance", p.tilt_tolerance, 0.0, 0.5);
@@ -197,6 +215,7 @@ ControlGains load_control_gains(const Node& root) {
     deg(n, "aileron_max_deg", p.aileron_max_rad, 0.0, 28.0);
     deg(n, "elevator_max_deg", p.elevator_max_rad, 0.0, 28.0);
     deg(n, "rudder_max_deg", p.rudder_max_rad, 0.0, 28.0);
+    deg(n, "differential_tilt_max_deg", p.differential_tilt_max_rad, 0.0, 28.0);
     num(n, "cl_delta_a", p.cl_delta_a, -5.0, 5.0);
     num(n, "cm_delta_e", p.cm_delta_e, -10.0, 10.0);
     num(n, "cn_delta_r", p.cn_delta_r, -5.0, 5.0);
@@ -215,10 +234,12 @@ ControlGains load_control_gains(const Node& root) {
     const auto n = sub(r, "modes");
     auto& p = g.modes;
     num(n, "takeoff_speed_mps", p.takeoff_speed_mps, 0.1, 10.0);
+    num(n, "takeoff_done_m", p.takeoff_done_m, 0.01, 10.0);
     num(n, "land_speed_mps", p.land_speed_mps, 0.1, 5.0);
     num(n, "waypoint_acceptance_m", p.waypoint_acceptance_m, 0.05, 100.0);
     num(n, "default_speed_mps", p.default_speed_mps, 0.1, 50.0);
     deg(n, "yaw_rate_max_deg_s", p.yaw_rate_max, 0.0, 1000.0);
+    num(n, "hold_lock_speed_mps", p.hold_lock_speed_mps, 0.01, 10.0);
     const auto ld = sub(n, "land_detector");
     auto& l = p.land_detector;
     num(ld, "vertical_speed_max_mps", l.vertical_speed_max_mps, 0.01, 5.0);

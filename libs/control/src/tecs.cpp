@@ -40,10 +40,11 @@ void Tecs::reset() {
 }
 
 TecsOutput Tecs::update(double h_sp, double v_sp_in, double h, double h_dot, double v_in, double v_dot,
-                        double dt, double speed_weight) {
+                        double dt, double speed_weight, double climb_rate_ff) {
   const double v_sp = std::clamp(v_sp_in, p_.airspeed_min_mps, p_.airspeed_max_mps);
   const double v = std::max(v_in, p_.airspeed_min_mps);  // the energy rates divide by it
-  const double h_dot_sp = std::clamp(p_.altitude_gain * (h_sp - h), -p_.sink_max_mps, p_.climb_max_mps);
+  const double h_dot_sp =
+      std::clamp(climb_rate_ff + p_.altitude_gain * (h_sp - h), -p_.sink_max_mps, p_.climb_max_mps);
   const double v_dot_sp =
       std::clamp(p_.airspeed_gain * (v_sp - v_in), -p_.acceleration_max_mps2, p_.acceleration_max_mps2);
   // Specific energy rates expressed as climb rates [m/s].

@@ -17,6 +17,18 @@ std::string_view name(VtolState s) noexcept {
   return "?";
 }
 
+std::string_view name(BackTransitionEnd e) noexcept {
+  switch (e) {
+    case BackTransitionEnd::kNone:
+      return "none";
+    case BackTransitionEnd::kSpeedReached:
+      return "speed reached";
+    case BackTransitionEnd::kTimeout:
+      return "timeout";
+  }
+  return "?";
+}
+
 int mavlink_vtol_state(VtolState s) noexcept {
   switch (s) {
     case VtolState::kMultirotor: return 3;
@@ -42,6 +54,8 @@ void VtolParams::validate() const {
   require_in("vtol.b_trans_dur_s", b_trans_dur_s, 0.1, 120.0);
   require_in("vtol.b_trans_ramp_s", b_trans_ramp_s, 0.0, 30.0);
   require_in("vtol.b_dec_mss", b_dec_mss, 0.1, 10.0);
+  require_in("vtol.b_dec_i", b_dec_i, 0.0, 10.0);
+  require_in("vtol.b_pitch_max_deg", b_pitch_max_rad, 0.0, 0.6);
   require_in("vtol.b_exit_speed_mps", b_exit_speed_mps, 0.0, 30.0);
   require_in("vtol.transition_pitch_deg", transition_pitch_rad, -0.3, 0.3);
   require_in("vtol.tilt_tolerance", tilt_tolerance, 0.0, 0.5);
@@ -136,12 +150,19 @@ VtolSchedule VtolStateMachine::update(double t, double airspeed, double ground_s
       s.rear_limit = 1.0;
       s.mc_weight = std::max(throttle_ramp, 1.0 - fw_share);
       const bool tilted_back = tilt_now <= p_.tilt_mc + p_.tilt_tolerance;
-      if ((tilted_back && ground_speed < p_.b_exit_speed_mps) || elapsed > p_.b_trans_dur_s) {
+      // PX4 Tiltrotor: the tilt must be back, then slow enough or out of time.
+      const bool slow = ground_speed < p_.b_exit_speed_mps;
+      if (tilted_back && (slow || elapsed > p_.b_trans_dur_s)) {
         state_ = VtolState::kMultirotor;
+        back_end_ = slow ? BackTransitionEnd::kSpeedReached : BackTransitionEnd::kTimeout;
+        back_duration_ = elapsed;
       }
       break;
     }
   }
+  // The tilt's yaw lever shrinks as the rotors turn forward; in fixed wing the rudder and the differential
+  // thrust take over.
+  s.differential_tilt_share = state_ == VtolState::kFixedWing ? 0.0 : std::clamp(1.0 - tilt_now, 0.0, 1.0);
   last_tilt_cmd_ = s.tilt_px4;
   return s;
 }

@@ -3,6 +3,8 @@
 // batch runs). It takes OperatorCommands, checks each one (finite, known, inside the envelope; a bad one is
 // answered on the Event topic and never applied), takes re-anchor requests from the D2P gateway, and publishes
 // every twin's VehicleState at the state rate.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -147,6 +149,22 @@ int main(int argc, char** argv) {
     auto next = std::chrono::steady_clock::now();
     uint64_t tick = 0;
     uint32_t sequence = 0;
+    // Every VTOL phase change is an Event, the end of a back transition with why it ended (slow enough, or
+    // the VT_B_TRANS_DUR timeout): the flight-test question after every transition.
+    std::map<std::string, vdt::control::VtolState> vtol_states;
+    auto report_vtol_change = [&](const fd::Twin& twin) {
+      const auto& st = twin.autopilot();
+      auto [it, fresh] = vtol_states.try_emplace(twin.id(), st.vtol_state);
+      if (fresh || it->second == st.vtol_state) return;
+      std::string text = std::string(vdt::control::name(it->second)) + " -> " + std::string(vdt::control::name(st.vtol_state));
+      if (it->second == vdt::control::VtolState::kTransitionToMc && st.vtol_state == vdt::control::VtolState::kMultirotor)
+        text += ": back transition ended on " + std::string(vdt::control::name(st.back_transition_end)) + " after " +
+                std::to_string(st.back_transition_s) + " s";
+      std::string code = "vtol." + std::string(vdt::control::name(st.vtol_state));
+      std::transform(code.begin(), code.end(), code.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+      ctx.event(msg::SEVERITY_INFO, code, text, twin.id());
+      it->second = st.vtol_state;
+    };
     uint64_t overruns = 0;
     std::deque<std::chrono::steady_clock::time_point> recent_overruns;
     msg::VehicleState sample;
@@ -164,7 +182,10 @@ int main(int argc, char** argv) {
           it->second->reanchor(a);
           ctx.event(msg::SEVERITY_NOTICE, "twin.reanchored", "twin moved onto the aircraft's state", it->first);
         }
-      for (auto& [id, twin] : twins) twin->step(dt);
+      for (auto& [id, twin] : twins) {
+        twin->step(dt);
+        report_vtol_change(*twin);
+      }
       ++tick;
       // Publish on the state clock, not every n-th step, so 100 Hz stays 100 Hz whatever the control rate.
       if (static_cast<double>(tick) * dt + 1e-9 >= next_state_time) {

@@ -104,7 +104,8 @@ std::optional<std::string> Twin::apply(const msg::OperatorCommand& c) {
         break;
       case msg::COMMAND_KIND_LAND: fc_.land(); break;
       case msg::COMMAND_KIND_TRANSITION_FW:
-        if (!fc_.transition_to_fw()) return "front transition refused: the vehicle must be airborne in multicopter mode";
+        if (!fc_.transition_to_fw())
+          return "front transition refused: the vehicle must be airborne in multicopter mode, not in Takeoff or Land";
         break;
       case msg::COMMAND_KIND_TRANSITION_MC:
         if (!fc_.transition_to_mc()) return "back transition refused: the vehicle is not in fixed-wing flight";

@@ -37,6 +37,7 @@ class Twin {
   void step(double dt);
   void fill(msg::VehicleState& out, int64_t stamp_ns, uint32_t sequence);
   const std::string& id() const { return config_.id; }
+  const control::ControllerStatus& autopilot() const { return fc_.status(); }
 
  private:
   control::VehicleState estimate();

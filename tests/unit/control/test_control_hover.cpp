@@ -69,6 +69,9 @@ TEST(ControlHover, TakesOffToTenMetresAndLandsAndDisarms) {
   EXPECT_LT(max_up, 10.5 - body.position_ned.z());
   EXPECT_LT(max_climb, cl.fc.gains().modes.takeoff_speed_mps + 0.3);
   EXPECT_LT(top.position_ned.head<2>().norm(), 0.1);
+  EXPECT_EQ(cl.fc.status().mode, FlightMode::kHold) << "a finished take-off holds (PX4 AUTO.TAKEOFF -> LOITER)";
+  EXPECT_TRUE(cl.fc.transition_to_fw()) << "and from Hold a transition is allowed";
+  EXPECT_TRUE(cl.fc.transition_to_mc()) << "(cancelled before it starts)";
 
   cl.fc.land();
   double max_descent = 0.0;

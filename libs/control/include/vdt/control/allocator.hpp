@@ -4,6 +4,7 @@
 // sequential desaturation, and the inversion of the propeller model from thrust to throttle.
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 
 #include "vdt/control/rate_control.hpp"
 #include "vdt/control/vehicle_state.hpp"
@@ -18,6 +19,9 @@ struct AllocatorParams {
   double aileron_max_rad = 0.3490658503988659;   // 20 deg of the 25 deg servo travel
   double elevator_max_rad = 0.3490658503988659;  // 20 deg
   double rudder_max_rad = 0.08726646259971647;   // 5 deg: what the ruddervators have left around the elevator
+  // Largest difference between the left and right front tilt used for yaw (PX4 tilt servos with yaw
+  // authority, CA_SV_TL*_CT); 0 turns the differential tilt off.
+  double differential_tilt_max_rad = 0.17453292519943295;  // 10 deg
   // Control derivatives per rad (the KP-2 AeroDB at alpha = beta = 0, 25 m/s; checked by a test).
   double cl_delta_a = -0.167;
   double cm_delta_e = -1.41;
@@ -31,8 +35,11 @@ struct AllocatorParams {
 // Virtual control rows: roll, pitch, yaw moment [N m], body x and z force [N].
 using VirtualControl = Eigen::Matrix<double, 5, 1>;
 // Actuators: thrust of FR, RL, FL, RR as a fraction of the static maximum; aileron, elevator, rudder as a
-// fraction of their maximum.
-inline constexpr int kActuators = 7;
+// fraction of their maximum; a step of the differential front tilt (right minus left delta_t) from where the
+// servos are, as a fraction of what a servo travels in one time constant (+: the left rotor further forward,
+// which yaws the nose right).
+inline constexpr int kActuators = 8;
+inline constexpr int kDifferentialTilt = 7;
 using ActuatorVector = Eigen::Matrix<double, kActuators, 1>;
 using Effectiveness = Eigen::Matrix<double, 5, kActuators>;
 
@@ -45,6 +52,16 @@ struct AllocationRequest {
   double weight_z = 1.0;
   std::array<double, 2> tilt_command_rad{1.5707963267948966, 1.5707963267948966};
   double rear_rotor_limit = 1.0;  // upper bound of the rear rotors, 0 = stopped (fixed-wing)
+  // Share of differential_tilt_max available (1 in multicopter, 0 in fixed wing where the rudder and the
+  // differential thrust take over).
+  double differential_tilt_share = 1.0;
+  // Front-left and front-right thrust [N] the differential-tilt column is linearised with (the last cycle's);
+  // NaN: a quarter of the vertical force demand each.
+  std::array<double, 2> front_thrust_n{std::numeric_limits<double>::quiet_NaN(),
+                                       std::numeric_limits<double>::quiet_NaN()};
+  // The last tilt command (left, right), where the state has no measured tilt.
+  std::array<double, 2> previous_tilt_rad{std::numeric_limits<double>::quiet_NaN(),
+                                          std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct AllocationResult {
@@ -60,8 +77,16 @@ class ControlAllocator {
  public:
   ControlAllocator(const AllocatorParams& p, const propulsion::PropulsionParams& propulsion);
 
-  // Effectiveness at the given tilts (left, right) and dynamic pressure.
-  Effectiveness effectiveness(const std::array<double, 2>& tilt_rad, double dynamic_pressure_pa) const;
+  // Effectiveness at the given tilts (left, right) and dynamic pressure. The differential-tilt column is the
+  // derivative of the front rotors' forces and moments at these tilts, for the thrusts `front_thrust_n`
+  // (FL, FR) and a differential step of `differential_tilt_rad` per unit.
+  Effectiveness effectiveness(const std::array<double, 2>& tilt_rad, double dynamic_pressure_pa,
+                              const std::array<double, 2>& front_thrust_n = {0.0, 0.0},
+                              double differential_tilt_rad = 0.0) const;
+  // Left and right tilt commands for a collective tilt and a differential (left minus right is
+  // -differential), shifted together as far as needed to stay inside the tilt stops [0, pi/2] (the difference
+  // is what yaws).
+  static std::array<double, 2> split_tilt(double collective_rad, double differential_rad);
   AllocationResult allocate(const AllocationRequest& request, const VehicleState& state) const;
 
   // Throttle that gives `thrust_n` at the axial inflow, density and bus voltage (inverse of the
@@ -78,6 +103,7 @@ class ControlAllocator {
   propulsion::Motor motor_;
   double max_thrust_n_;
   double km_;  // shaft torque per thrust at the static reference point
+  double tilt_step_rad_;  // tilt servo travel in one time constant (rate limit x time constant)
 };
 
 }  // namespace vdt::control

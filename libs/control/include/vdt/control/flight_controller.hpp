@@ -8,7 +8,9 @@
 
 #include "vdt/control/allocator.hpp"
 #include "vdt/control/attitude_control.hpp"
+#include "vdt/control/back_transition_brake.hpp"
 #include "vdt/control/fw_attitude_control.hpp"
+#include "vdt/control/fw_navigator.hpp"
 #include "vdt/control/gains.hpp"
 #include "vdt/control/l1_guidance.hpp"
 #include "vdt/control/land_detector.hpp"
@@ -56,8 +58,12 @@ struct ControllerStatus {
   double collective = 0.0;  // multicopter normalised thrust
   double mc_weight = 1.0;
   double tilt_px4 = 0.0;
-  double cross_track_m = 0.0;  // fixed-wing line
+  double cross_track_m =
+      0.0;  // fixed wing and transitions: from the present line, or outside the loiter circle
   std::size_t waypoint_index = 0;
+  FwSetpoint fw_setpoint{};  // fixed wing and transitions: the path, altitude and airspeed flown
+  BackTransitionEnd back_transition_end = BackTransitionEnd::kNone;  // of the last back transition
+  double back_transition_s = 0.0;                                    // its duration
   AllocationResult allocation{};
 };
 
@@ -73,14 +79,19 @@ class FlightController {
   bool armed() const { return status_.armed; }
   bool landed() const { return land_.landed(); }
 
-  void hold();                            // position hold at the position of the next update
-  void takeoff(double altitude_m);        // climb to altitude above the arming point, then hold
-  void land();                            // descend at modes.land_speed_mps, disarm on touchdown
+  // Every mode also flies in fixed wing (docs/CONTROL.md, "Fixed-wing modes"): hold loiters, velocity gives
+  // course, airspeed and climb rate, position and waypoints fly L1 lines and loiter at the end.
+  void hold();  // MC: position hold at the next update's position; FW: loiter there
+  // Climb to altitude above the arming point, then hold. Throws CommandError outside multicopter flight.
+  void takeoff(double altitude_m);
+  // Descend at modes.land_speed_mps, disarm on touchdown; in FW (or on the way to it) a back transition
+  // first.
+  void land();
   void set_velocity(const VelocityCommand& c);
   void go_to(const PositionCommand& c);
   void follow_waypoints(const WaypointCommand& c);  // throws CommandError when empty
   void set_offboard(const OffboardSetpoint& s);     // throws CommandError when it holds nothing
-  bool transition_to_fw();                // false unless airborne in MC
+  bool transition_to_fw();  // false unless airborne in MC, and in takeoff or land (PX4)
   bool transition_to_mc();
 
   // One control cycle. dt > 0 (the control period); throws CommandError on a non-finite state.
@@ -102,7 +113,9 @@ class FlightController {
   McSetpoint mode_setpoint(const VehicleState& s, double dt);
   void update_yaw(double yaw_cmd, double yaw_rate_cmd, double dt);
   double wing_lift_body_z(const VehicleState& s) const;
-  void capture_fw_line(const VehicleState& s, double course);
+  FwSetpoint fw_mode_setpoint(const VehicleState& s, double dt);
+  double ground_course(const VehicleState& s) const;
+  double turn_pitch_offset(const VehicleState& s, double roll) const;
   void reset_controllers();
   vehicle::Kp2Inputs idle_output();
 
@@ -115,6 +128,8 @@ class FlightController {
   RateControl mc_rate_;
   Tecs tecs_;
   L1Guidance l1_;
+  FwNavigator navigator_;
+  BackTransitionBrake brake_;
   FwAttitudeControl fw_attitude_;
   RateControl fw_rate_;
   VtolStateMachine vtol_;
@@ -138,12 +153,11 @@ class FlightController {
   double yaw_rate_ff_ = 0.0;
   bool fw_request_pending_ = false;
   bool mc_request_pending_ = false;
-  Eigen::Vector2d fw_origin_ = Eigen::Vector2d::Zero();
-  double fw_course_ = 0.0;
-  double fw_altitude_ = 0.0;
-  double fw_airspeed_sp_ = 25.0;
-  bool fw_line_valid_ = false;
-  Eigen::Vector3d back_velocity_ = Eigen::Vector3d::Zero();
+  bool fw_entry_pending_ = true;     // the fixed-wing mode logic re-anchors at the next FW cycle
+  double fw_entry_altitude_ = kNaN;  // ... at this altitude (NaN: where it is)
+  bool hold_brake_ = false;          // MC hold after a back transition: stop first, then hold
+  Eigen::Vector2d last_velocity_ne_ = Eigen::Vector2d::Constant(kNaN);
+  Eigen::Vector2d acceleration_ne_ = Eigen::Vector2d::Zero();  // filtered, when the state has none
   double last_airspeed_ = kNaN;
   double airspeed_rate_ = 0.0;
   VtolState last_vtol_ = VtolState::kMultirotor;

@@ -7,6 +7,7 @@
 #include "vdt/control/allocator.hpp"
 #include "vdt/control/attitude_control.hpp"
 #include "vdt/control/fw_attitude_control.hpp"
+#include "vdt/control/fw_navigator.hpp"
 #include "vdt/control/l1_guidance.hpp"
 #include "vdt/control/land_detector.hpp"
 #include "vdt/control/position_control.hpp"
@@ -33,6 +34,7 @@ struct FixedWingGains {
   TecsParams tecs{};
   L1Params l1{};
   FwAttitudeParams attitude{};
+  FwNavigationParams navigation{};
   RateControlParams rate{{0.4, 0.5, 0.0, 0.1, 0.3}, {0.8, 0.8, 0.0, 0.2, 0.3}, {0.8, 0.3, 0.0, 0.0, 0.3},
                          Eigen::Vector3d(20.0, 20.0, 5.0), 30.0};
 };
@@ -48,10 +50,12 @@ struct WingLiftParams {
 
 struct ModeParams {
   double takeoff_speed_mps = 1.5;    // MPC_TKO_SPEED
+  double takeoff_done_m = 0.3;       // within this of the take-off altitude (and nearly still): Takeoff -> Hold
   double land_speed_mps = 0.7;       // MPC_LAND_SPEED
   double waypoint_acceptance_m = 1.0;
   double default_speed_mps = 3.0;    // waypoints / position without a speed (the seed's firmware limit)
   double yaw_rate_max = 0.7853981633974483;  // commanded yaw rate limit (45 deg/s)
+  double hold_lock_speed_mps = 0.5;          // hold after a back transition: position locked once this slow
   LandDetectorParams land_detector{};
   void validate() const;
 };

@@ -1,6 +1,7 @@
 #pragma once
-// L1 lateral guidance (PX4 ECL_L1_Pos_Controller, straight-line case): roll setpoint from the angle between
-// the ground velocity and the line to a reference point one L1 distance ahead on the path.
+// L1 lateral guidance (PX4 ECL_L1_Pos_Controller): roll setpoint from the angle between the ground velocity
+// and the line to a reference point one L1 distance ahead on the path (straight line), or a PD law on the
+// distance from a circle plus its centripetal acceleration (loiter, navigate_loiter).
 #include <Eigen/Core>
 
 namespace vdt::control {
@@ -14,9 +15,14 @@ struct L1Params {
 
 struct L1Output {
   double roll_rad = 0.0;
-  double cross_track_m = 0.0;  // signed, right of the path positive
+  double cross_track_m =
+      0.0;  // line: signed, right of the path positive; loiter: distance outside the circle
   double lateral_acc_mps2 = 0.0;
+  bool circle_mode = false;  // loiter: on the circle (false while capturing it from outside)
 };
+
+// Loiter direction seen from above (NED: north up, east right); clockwise turns right.
+enum class LoiterDirection : int { kClockwise = 1, kCounterClockwise = -1 };
 
 class L1Guidance {
  public:
@@ -24,9 +30,15 @@ class L1Guidance {
   // Follows the line through `origin` (NE) with course `course_rad` from the north.
   L1Output follow_line(const Eigen::Vector2d& origin, double course_rad, const Eigen::Vector2d& position,
                        const Eigen::Vector2d& ground_velocity) const;
+  // Circles `center` (NE) at `radius_m`: captures the circle from inside or outside (PX4 navigate_loiter).
+  L1Output loiter(const Eigen::Vector2d& center, double radius_m, LoiterDirection direction,
+                  const Eigen::Vector2d& position, const Eigen::Vector2d& ground_velocity) const;
+  // The L1 distance at this ground speed (also PX4's waypoint acceptance radius in fixed wing).
+  double l1_distance(double ground_speed) const;
   const L1Params& params() const { return p_; }
 
  private:
+  double roll_for(double lateral_acc) const;
   L1Params p_;
 };
 

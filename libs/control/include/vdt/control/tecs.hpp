@@ -33,9 +33,11 @@ class Tecs {
  public:
   explicit Tecs(const TecsParams& p);
   // altitude (up, m), climb rate (up, m/s), airspeed and its rate. speed_weight >= 0 overrides the parameter
-  // (transitions fly with 0: pitch holds the altitude while the thrust brings the speed up).
-  TecsOutput update(double altitude_sp, double airspeed_sp, double altitude, double climb_rate, double airspeed,
-                    double airspeed_rate, double dt, double speed_weight = -1.0);
+  // (transitions fly with 0: pitch holds the altitude while the thrust brings the speed up). climb_rate_ff is
+  // the altitude setpoint's own rate (a ramping setpoint is then followed without the P lag).
+  TecsOutput update(double altitude_sp, double airspeed_sp, double altitude, double climb_rate,
+                    double airspeed, double airspeed_rate, double dt, double speed_weight = -1.0,
+                    double climb_rate_ff = 0.0);
   void reset();
   const TecsParams& params() const { return p_; }
 

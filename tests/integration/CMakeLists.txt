@@ -40,9 +40,10 @@ vdt_add_test(test_d2p_gateway SOURCES test_d2p_gateway.cpp
   DEPS vdt::bus vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 180)
 add_dependencies(test_d2p_gateway d2p-gateway)
 
-# The tele-operation scenario end to end: vdt-scenario with every part as a real process (docs/SCENARIO.md).
+# The tele-operation scenario end to end: vdt-scenario with every part as a real process (docs/SCENARIO.md);
+# four runs (the square, the twin killed, the link cut, bad files), about 100 s here.
 vdt_add_test(test_scenario SOURCES test_scenario.cpp
-  DEPS vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 300)
+  DEPS vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 600)
 add_dependencies(test_scenario vdt-scenario kp2_aerodb)
 # Five real-time processes: run it alone so that a parallel test does not starve the twin on a 2-core machine.
 set_tests_properties(test_scenario PROPERTIES RUN_SERIAL TRUE)

@@ -149,14 +149,16 @@ TEST_F(ScenarioTest, TwinKilledMidFlightHoldsTheAircraftAndNothingStaleReachesIt
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "aerodb-service", "vehicle-sim"});
 }
 
-// The radio link drops for 3 s in flight and comes back: the aircraft's own offboard-loss failsafe within
-// COM_OF_LOSS_T plus 0.5 s, the gateway sees the link go down and stops streaming (nothing sent while it
-// knows the link is down), sees it come back, and only an explicit ENGAGE drives the aircraft again; after
-// that the aircraft follows the twin as before and lands.
-TEST_F(ScenarioTest, LinkLossIsSurvivedAndTheAircraftIsReEngaged) {
+// First a poor radio for 4 s (20 % of the datagrams lost each way, 50 ms added): the loop rides it out, the
+// aircraft stays in Offboard, the gateway engaged. Then the link drops for 3 s and comes back: the aircraft's
+// own offboard-loss failsafe within COM_OF_LOSS_T plus 0.5 s, the gateway sees the link go down and stops
+// streaming (nothing sent while it knows the link is down), sees it come back, and only an explicit ENGAGE
+// drives the aircraft again; after that the aircraft follows the twin as before and lands.
+TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   const auto scenario = write_scenario(
       "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
       "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
+      "    - {name: poor-radio, kind: link_degrade, loss_ratio: 0.2, delay_s: 0.05, duration_s: 4}\n"
       "    - {name: radio-drop, kind: link_outage, duration_s: 3}\n"
       "    - {name: re-engage, kind: engage, duration_s: 20}\n"
       "    - {name: west, kind: velocity, velocity_ned_mps: [0, -3, 0], duration_s: 5}\n"
@@ -166,8 +168,16 @@ TEST_F(ScenarioTest, LinkLossIsSurvivedAndTheAircraftIsReEngaged) {
   vdt::testing::RunResult r;
   const auto summary = run_scenario(scenario, r);
   EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
-  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
-  const auto& f = summary["faults"][0];
+  ASSERT_EQ(summary["faults"].size(), 2u) << summary.dump(2);
+  const auto& poor = summary["faults"][0];
+  std::cout << "poor link: " << poor.dump() << "\n";
+  EXPECT_EQ(poor["aircraft_mode_changes"].get<int>(), 0) << poor.dump(2);
+  EXPECT_EQ(poor["gateway_link_down_reports"].get<int>(), 0) << poor.dump(2);
+  // 30 Hz less a fifth: the loss is real, and only the loss.
+  EXPECT_NEAR(poor["setpoint_rate_at_aircraft_hz"].get<double>(), 24.0, 4.0) << poor.dump(2);
+  EXPECT_GT(poor["datagrams_lost_to_aircraft"].get<int>(), 0);
+  EXPECT_GT(poor["datagrams_lost_from_aircraft"].get<int>(), 0);
+  const auto& f = summary["faults"][1];
   std::cout << "link outage: " << f.dump() << "\nmeasured: " << summary["measured"].dump() << "\n";
   ASSERT_FALSE(f["failsafe_after_cut_s"].is_null()) << f.dump(2);
   // PX4 counts COM_OF_LOSS_T from the last setpoint, which left at most one 30 Hz period before the cut.

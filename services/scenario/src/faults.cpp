@@ -150,4 +150,35 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
   return j;
 }
 
+nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& after, int64_t begin_ns, int64_t end_ns,
+                                    const std::vector<LinkEvent>& link, const FaultBounds&,
+                                    std::vector<std::string>& failures) {
+  const auto offboard = mav::encode_px4_custom_mode(mav::px4_mode::offboard);
+  int left_offboard = 0, failsafes = 0, link_down = 0, disengaged = 0;
+  for (const auto& m : after.aircraft_modes) left_offboard += m.wall_ns >= begin_ns && m.wall_ns <= end_ns && m.custom_mode != offboard;
+  for (const auto& t : after.status_texts)
+    failsafes += t.wall_ns >= begin_ns && t.wall_ns <= end_ns && t.text.find("ailsafe") != std::string::npos;
+  for (const auto& e : link) {
+    if (e.wall_ns < begin_ns || e.wall_ns > end_ns) continue;
+    link_down += !e.link_up;
+    disengaged += !e.engaged;
+  }
+  int setpoints = 0;
+  for (int64_t t : after.setpoints_forwarded) setpoints += t >= begin_ns && t <= end_ns;
+  const double window_s = seconds_between(begin_ns, end_ns);
+  if (left_offboard > 0 || failsafes > 0) failures.push_back("the aircraft left Offboard on a degraded link");
+  if (link_down > 0) failures.push_back("the gateway reported the degraded link down");
+  if (disengaged > 0) failures.push_back("the gateway left ENGAGED on a degraded link");
+
+  nlohmann::json j;
+  j["fault"] = "link_degrade";
+  j["window_s"] = window_s;
+  j["setpoint_rate_at_aircraft_hz"] = window_s > 0 ? setpoints / window_s : 0.0;
+  j["datagrams_lost_to_aircraft"] = after.dropped_up - before.dropped_up;
+  j["datagrams_lost_from_aircraft"] = after.dropped_down - before.dropped_down;
+  j["aircraft_mode_changes"] = left_offboard;
+  j["gateway_link_down_reports"] = link_down;
+  return j;
+}
+
 }  // namespace vdt::scenario

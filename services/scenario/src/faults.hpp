@@ -42,4 +42,10 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
                                   const std::vector<LinkEvent>& link, const std::vector<int64_t>& setpoint_stamps,
                                   const FaultBounds& b, std::vector<std::string>& failures);
 
+// A poor but usable link (loss_ratio, delay_s): the loop must ride it out. Fails if the aircraft left
+// Offboard or the gateway saw the link down or left ENGAGED between `begin_ns` and `end_ns`.
+nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& after, int64_t begin_ns, int64_t end_ns,
+                                    const std::vector<LinkEvent>& link, const FaultBounds& b,
+                                    std::vector<std::string>& failures);
+
 }  // namespace vdt::scenario

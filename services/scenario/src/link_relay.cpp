@@ -22,6 +22,33 @@ LinkRelay::LinkRelay(uint16_t aircraft_port)
       aircraft_(mr::loopback(aircraft_port)),
       thread_([this](std::stop_token s) { loop(s); }) {}
 
+void LinkRelay::impair(const LinkImpairment& i) {
+  std::lock_guard lock(mutex_);
+  impairment_ = i;
+  lose_ = std::bernoulli_distribution(i.loss_ratio);
+}
+
+bool LinkRelay::pass(std::span<const uint8_t> datagram, mr::UdpSocket& via, const mr::Ipv4Address& to) {
+  if (lose_(random_)) return false;
+  if (impairment_.delay_s > 0.0) {
+    const auto due = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(impairment_.delay_s));
+    delayed_.push_back({due, {datagram.begin(), datagram.end()}, &via, to});
+  } else {
+    (void)via.send_to(datagram, to);
+  }
+  return true;
+}
+
+void LinkRelay::flush_due() {
+  std::lock_guard lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  while (!delayed_.empty() && delayed_.front().due <= now) {
+    (void)delayed_.front().via->send_to(delayed_.front().bytes, delayed_.front().to);
+    delayed_.pop_front();
+  }
+}
+
 RelayLog LinkRelay::log() const {
   std::lock_guard lock(mutex_);
   return log_;
@@ -31,7 +58,14 @@ void LinkRelay::loop(std::stop_token stop) {
   std::vector<uint8_t> buf(65536);
   std::array<pollfd, 2> fds{pollfd{to_gateway_.fd(), POLLIN, 0}, pollfd{to_aircraft_.fd(), POLLIN, 0}};
   while (!stop.stop_requested()) {
-    if (::poll(fds.data(), fds.size(), 20) <= 0) continue;
+    bool waiting;
+    {
+      std::lock_guard lock(mutex_);
+      waiting = !delayed_.empty();
+    }
+    const int ready = ::poll(fds.data(), fds.size(), waiting ? 1 : 20);
+    flush_due();
+    if (ready <= 0) continue;
     for (;;) {
       const auto r = to_gateway_.receive(buf);
       if (r.status != mr::IoStatus::done) break;
@@ -48,9 +82,8 @@ void LinkRelay::loop(std::stop_token stop) {
 }
 
 void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
-  const bool forward = !cut_;
-  if (forward) (void)to_aircraft_.send_to(datagram, aircraft_);
   std::lock_guard lock(mutex_);
+  const bool forward = !cut_ && pass(datagram, to_aircraft_, aircraft_);
   if (!forward) ++log_.dropped_up;
   up_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (mav::decode<mav::SetPositionTargetLocalNed>(f)) {
@@ -62,9 +95,8 @@ void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
 }
 
 void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
-  const bool forward = !cut_ && gateway_.has_value();
-  if (forward) (void)to_gateway_.send_to(datagram, *gateway_);
   std::lock_guard lock(mutex_);
+  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, to_gateway_, *gateway_);
   if (!forward) ++log_.dropped_down;
   down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (auto hb = mav::decode<mav::Heartbeat>(f)) {

@@ -1,12 +1,16 @@
 // The radio link of the scenario as a UDP relay between the gateway and the aircraft: it forwards every
-// datagram unchanged, can be cut (both directions lost) to play a link outage, and reads the MAVLink going
-// through so the scenario can say what actually reached the aircraft and what the aircraft did — also while
-// cut, because it still hears the aircraft's side (like a ground probe next to the aircraft).
+// datagram unchanged, can be cut (both directions lost) to play a link outage or impaired (a share of the
+// datagrams lost at random, the rest delayed) to play a poor radio, and reads the MAVLink going through so
+// the scenario can say what actually reached the aircraft and what the aircraft did — also while cut,
+// because it still hears the aircraft's side (like a ground probe next to the aircraft).
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <deque>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,7 +46,13 @@ struct RelayLog {
   std::vector<Ack> acks;                     // COMMAND_ACK from the aircraft
   std::vector<Mode> aircraft_modes;          // each HEARTBEAT whose mode or armed flag changed
   std::vector<Text> status_texts;            // STATUSTEXT from the aircraft
-  uint64_t dropped_up = 0, dropped_down = 0;  // datagrams lost while cut
+  uint64_t dropped_up = 0, dropped_down = 0;  // datagrams lost (cut, or impaired)
+};
+
+// Both directions alike. Seeded: the same scenario loses the same datagrams.
+struct LinkImpairment {
+  double loss_ratio = 0.0;  // 0..1, each datagram independently
+  double delay_s = 0.0;     // added to every datagram that is not lost
 };
 
 class LinkRelay {
@@ -53,18 +63,34 @@ class LinkRelay {
 
   void cut() { cut_ = true; }
   void restore() { cut_ = false; }
+  void impair(const LinkImpairment& i);
+  void clear_impairment() { impair({}); }
   RelayLog log() const;
 
  private:
   void loop(std::stop_token stop);
   void from_gateway(std::span<const uint8_t> datagram, int64_t at);
   void from_aircraft(std::span<const uint8_t> datagram, int64_t at);
+  // False when the datagram is lost; else sent now or queued for its delay (relay thread only).
+  bool pass(std::span<const uint8_t> datagram, mavlink_router::UdpSocket& via, const mavlink_router::Ipv4Address& to);
+  void flush_due();
+
+  struct Delayed {
+    std::chrono::steady_clock::time_point due;
+    std::vector<uint8_t> bytes;
+    mavlink_router::UdpSocket* via;
+    mavlink_router::Ipv4Address to;
+  };
 
   mavlink_router::UdpSocket to_gateway_, to_aircraft_;
   mavlink_router::Ipv4Address aircraft_;
   std::optional<mavlink_router::Ipv4Address> gateway_;
   mavlink::StreamParser up_parser_, down_parser_;
   std::atomic<bool> cut_{false};
+  LinkImpairment impairment_;  // under mutex_
+  std::mt19937 random_{20261213};
+  std::bernoulli_distribution lose_{0.0};
+  std::deque<Delayed> delayed_;  // relay thread only; FIFO, as the delay is the same for all
   mutable std::mutex mutex_;
   RelayLog log_;
   std::optional<std::pair<uint32_t, bool>> last_mode_;

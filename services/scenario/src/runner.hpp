@@ -71,6 +71,7 @@ class Runner {
   void run_operator_step(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
   void kill_twin(const Step& st);
   void cut_link(const Step& st);
+  void degrade_link(const Step& st);
   void land_aircraft(const Step& st);
   bool pause(double seconds, const std::string& step);
 

@@ -3,8 +3,9 @@
 namespace vdt::scenario {
 
 namespace {
-constexpr StepKind kAllKinds[] = {StepKind::Takeoff, StepKind::Velocity,     StepKind::Hold,     StepKind::Land,
-                                  StepKind::Engage,  StepKind::AircraftLand, StepKind::KillTwin, StepKind::LinkOutage};
+constexpr StepKind kAllKinds[] = {StepKind::Takeoff,    StepKind::Velocity,    StepKind::Hold,
+                                  StepKind::Land,       StepKind::Engage,      StepKind::AircraftLand,
+                                  StepKind::KillTwin,   StepKind::LinkOutage,  StepKind::LinkDegrade};
 }  // namespace
 
 std::string_view name(StepKind k) {
@@ -17,6 +18,7 @@ std::string_view name(StepKind k) {
     case StepKind::AircraftLand: return "aircraft_land";
     case StepKind::KillTwin: return "kill_twin";
     case StepKind::LinkOutage: return "link_outage";
+    case StepKind::LinkDegrade: return "link_degrade";
   }
   return "?";
 }
@@ -45,14 +47,19 @@ ScenarioConfig read_scenario(const config::Node& root) {
   for (const auto& e : s.child("steps").elements()) {
     Step st;
     const auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land", "engage", "aircraft_land",
-                                            "kill_twin", "link_outage"});
+                                            "kill_twin", "link_outage", "link_degrade"});
     for (StepKind k : kAllKinds)
       if (name(k) == kind) st.kind = k;
-    if ((st.kind == StepKind::LinkOutage || st.kind == StepKind::KillTwin) && !c.link_relay)
+    if ((st.kind == StepKind::LinkOutage || st.kind == StepKind::KillTwin || st.kind == StepKind::LinkDegrade) &&
+        !c.link_relay)
       e.child("kind").fail(kind + " is judged at the aircraft's side of the link: set link: {relay: true}");
     st.name = e.get<std::string>("name", kind);
     st.duration_s = e.get_in("duration_s", 0.1, 3600);
     if (st.kind == StepKind::Takeoff) st.altitude_m = e.get_in("altitude_m", 0.5, 120);
+    if (st.kind == StepKind::LinkDegrade) {
+      st.loss_ratio = e.get_in("loss_ratio", 0.0, 0.95, 0.0);
+      st.delay_s = e.get_in("delay_s", 0.0, 2.0, 0.0);
+    }
     if (st.kind == StepKind::Velocity) {
       auto v = e.get<std::vector<double>>("velocity_ned_mps");
       if (v.size() != 3) e.child("velocity_ned_mps").fail("expected [north, east, down]");

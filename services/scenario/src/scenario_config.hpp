@@ -12,13 +12,15 @@ namespace vdt::scenario {
 
 // Operator steps (Takeoff .. Land) go to the twin; Engage and AircraftLand go to the gateway; KillTwin and
 // LinkOutage are the faults a test team injects (docs/SCENARIO.md, "Faults").
-enum class StepKind { Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, LinkOutage };
+enum class StepKind { Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, LinkOutage, LinkDegrade };
 
 struct Step {
   std::string name;
   StepKind kind = StepKind::Hold;
   double velocity_ned_mps[3] = {0, 0, 0};  // Velocity
   double altitude_m = 0;                   // Takeoff: height above the take-off point
+  double loss_ratio = 0;                   // LinkDegrade: share of datagrams lost, each way
+  double delay_s = 0;                      // LinkDegrade: added to every datagram, each way
   double duration_s = 0;  // how long the step lasts (Takeoff, Land, Engage, AircraftLand: the longest it may take)
 };
 

@@ -143,6 +143,37 @@ void Runner::cut_link(const Step& st) {
   faults_.push_back(j);
 }
 
+void Runner::degrade_link(const Step& st) {
+  const RelayLog before = relay_->log();
+  const int64_t begin = wall_ns();
+  relay_->impair({st.loss_ratio, st.delay_s});
+  say("link degraded for " + std::to_string(st.duration_s) + " s: " + std::to_string(st.loss_ratio * 100.0) +
+      " % lost, " + std::to_string(st.delay_s * 1000.0) + " ms added, each way");
+  const bool ok = pause(st.duration_s, st.name);
+  msg::LinkStatus at_end;
+  {
+    std::lock_guard lock(obs_.mutex);
+    at_end = obs_.link;
+  }
+  const int64_t end = wall_ns();
+  relay_->clear_impairment();
+  say("link clear again");
+  if (!ok) return;
+  std::vector<LinkEvent> events;
+  {
+    std::lock_guard lock(obs_.mutex);
+    events = obs_.link_events;
+  }
+  auto j = assess_link_degraded(before, relay_->log(), begin, end, events, bounds_, failures_);
+  j["step"] = st.name;
+  j["loss_ratio"] = st.loss_ratio;
+  j["delay_s"] = st.delay_s;
+  j["gateway_round_trip_time_s"] = at_end.round_trip_time_s();
+  j["gateway_telemetry_loss_ratio_since_start"] = at_end.telemetry_loss_ratio();
+  say("fault " + st.name + ": " + j.dump());
+  faults_.push_back(j);
+}
+
 // The aircraft lands on its own (AUTO.LAND through the gateway), whatever the twin does: the way down after a
 // fault, or an operator ending a flight from the gateway.
 void Runner::land_aircraft(const Step& st) {
@@ -179,6 +210,7 @@ void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
         faulted = true;
         cut_link(st);
         break;
+      case StepKind::LinkDegrade: degrade_link(st); break;
       default: run_operator_step(commands, st); break;
     }
     if (!all_alive() || ctx_.stop().stop_requested()) return;

@@ -19,6 +19,7 @@
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/eventually.hpp"
 
 namespace bus = vdt::bus;
 namespace msg = vdt::msg;
@@ -26,21 +27,12 @@ namespace mav = vdt::mavlink;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Steady = std::chrono::steady_clock;
+using vdt::testing::eventually;
 
 namespace {
 
 std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds timeout) {
-  const auto deadline = Steady::now() + timeout;
-  while (!p()) {
-    if (Steady::now() > deadline) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
 }
 
 // Just enough PX4 for the gateway: locks onto the first sender, answers DO_SET_MODE / arm with ACCEPTED and

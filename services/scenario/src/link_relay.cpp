@@ -5,15 +5,13 @@
 #include <array>
 #include <chrono>
 
+#include "vdt/runtime/health.hpp"
+
 namespace vdt::scenario {
 namespace {
 namespace mav = vdt::mavlink;
 namespace mr = vdt::mavlink_router;
-
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+using vdt::runtime::wall_clock_ns;
 }  // namespace
 
 LinkRelay::LinkRelay(uint16_t aircraft_port)
@@ -70,13 +68,13 @@ void LinkRelay::loop(std::stop_token stop) {
       const auto r = to_gateway_.receive(buf);
       if (r.status != mr::IoStatus::done) break;
       gateway_ = r.from;  // the gateway's client socket; it does not move while it runs
-      from_gateway({buf.data(), r.size}, wall_ns());
+      from_gateway({buf.data(), r.size}, wall_clock_ns());
     }
     for (;;) {
       const auto r = to_aircraft_.receive(buf);
       if (r.status != mr::IoStatus::done) break;
       if (r.from != aircraft_) continue;  // like the gateway: only the aircraft's address is heard
-      from_aircraft({buf.data(), r.size}, wall_ns());
+      from_aircraft({buf.data(), r.size}, wall_clock_ns());
     }
   }
 }

@@ -29,11 +29,6 @@ StateSample sample_of(const msg::VehicleState& s) {
 }
 }  // namespace
 
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 Runner::Runner(runtime::ServiceContext& ctx, const ScenarioConfig& cfg, fs::path run_dir, fs::path bin_dir)
     : ctx_(ctx), cfg_(cfg), run_dir_(std::move(run_dir)), bin_dir_(std::move(bin_dir)) {}
 
@@ -138,7 +133,7 @@ void Runner::request(msg::EngagementAction action) {
   msg::EngagementCommand e;
   e.vehicle_id(cfg_.vehicle_id);
   e.sequence_number(++engage_sequence_);
-  e.stamp_ns(wall_ns());
+  e.stamp_ns(wall_clock_ns());
   e.operator_id(cfg_.operator_id);
   e.action(action);
   if (!engage_writer_->write(e)) failures_.push_back("engagement command " + std::to_string(engage_sequence_) + " not written");
@@ -304,7 +299,7 @@ int Runner::run() {
   disengage_at_end();
   {
     std::lock_guard lock(obs_.mutex);
-    if (obs_.engaged_since_ns) metrics_.add_window(*obs_.engaged_since_ns, wall_ns());
+    if (obs_.engaged_since_ns) metrics_.add_window(*obs_.engaged_since_ns, wall_clock_ns());
     obs_.engaged_since_ns.reset();
   }
   const auto measured = metrics_.summary();

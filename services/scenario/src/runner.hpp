@@ -21,11 +21,12 @@
 #include "metrics.hpp"
 #include "scenario_config.hpp"
 #include "vdt/bus/writer.hpp"
+#include "vdt/runtime/health.hpp"
 #include "vdt/runtime/service.hpp"
 
 namespace vdt::scenario {
 
-int64_t wall_ns();
+using runtime::wall_clock_ns;
 
 // What the bus tells the scenario, updated by the reader callbacks.
 struct Observed {

@@ -16,7 +16,7 @@ void Runner::send_operator_command(bus::Writer<msg::OperatorCommand>& commands, 
   msg::OperatorCommand c;
   c.vehicle_id(cfg_.vehicle_id);
   c.sequence_number(++op_sequence_);
-  c.stamp_ns(wall_ns());
+  c.stamp_ns(wall_clock_ns());
   c.operator_id(cfg_.operator_id);
   c.yaw_mode(msg::YAW_MODE_HOLD);
   switch (st.kind) {
@@ -103,7 +103,7 @@ void Runner::kill_twin(const Step& st) {
     failures_.push_back("step " + st.name + ": flight-dynamics is not running");
     return;
   }
-  const int64_t killed = wall_ns();
+  const int64_t killed = wall_clock_ns();
   fd->kill_as_fault();
   say("killed flight-dynamics (pid " + std::to_string(fd->pid()) + ") with SIGKILL; watching for " +
       std::to_string(st.duration_s) + " s");
@@ -120,12 +120,12 @@ void Runner::kill_twin(const Step& st) {
 }
 
 void Runner::cut_link(const Step& st) {
-  const int64_t cut = wall_ns();
+  const int64_t cut = wall_clock_ns();
   relay_->cut();
   say("link cut for " + std::to_string(st.duration_s) + " s");
   const bool ok = pause(st.duration_s, st.name);
   relay_->restore();
-  const int64_t restored = wall_ns();
+  const int64_t restored = wall_clock_ns();
   say("link restored");
   if (!ok) return;
   // Time for the gateway to hear the aircraft again and say so.
@@ -145,7 +145,7 @@ void Runner::cut_link(const Step& st) {
 
 void Runner::degrade_link(const Step& st) {
   const RelayLog before = relay_->log();
-  const int64_t begin = wall_ns();
+  const int64_t begin = wall_clock_ns();
   relay_->impair({st.loss_ratio, st.delay_s});
   say("link degraded for " + std::to_string(st.duration_s) + " s: " + std::to_string(st.loss_ratio * 100.0) +
       " % lost, " + std::to_string(st.delay_s * 1000.0) + " ms added, each way");
@@ -155,7 +155,7 @@ void Runner::degrade_link(const Step& st) {
     std::lock_guard lock(obs_.mutex);
     at_end = obs_.link;
   }
-  const int64_t end = wall_ns();
+  const int64_t end = wall_clock_ns();
   relay_->clear_impairment();
   say("link clear again");
   if (!ok) return;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -173,15 +174,24 @@ TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   std::cout << "poor link: " << poor.dump() << "\n";
   EXPECT_EQ(poor["aircraft_mode_changes"].get<int>(), 0) << poor.dump(2);
   EXPECT_EQ(poor["gateway_link_down_reports"].get<int>(), 0) << poor.dump(2);
-  // 30 Hz less a fifth: the loss is real, and only the loss.
-  EXPECT_NEAR(poor["setpoint_rate_at_aircraft_hz"].get<double>(), 24.0, 4.0) << poor.dump(2);
+  // The gateway keeps its 30 Hz through the poor radio; what the aircraft misses is the relay's loss and only
+  // that. The loss is drawn per datagram, so its share of ~120 setpoints is binomial: 20 % within 4.5 sigma.
+  EXPECT_NEAR(poor["setpoint_rate_from_gateway_hz"].get<double>(), 30.0, 1.0) << poor.dump(2);
+  const int offered = poor["setpoints_from_gateway"].get<int>(), lost = poor["setpoints_lost"].get<int>();
+  // Counted at delivery, so the 50 ms delay moves one or two across the end of the window.
+  EXPECT_NEAR(poor["setpoints_at_aircraft"].get<int>(), offered - lost, 30 * 0.05 + 1) << poor.dump(2);
+  ASSERT_GT(offered, 0) << poor.dump(2);
+  const double share = static_cast<double>(lost) / offered, sigma = std::sqrt(0.2 * 0.8 / offered);
+  EXPECT_NEAR(share, 0.2, 4.5 * sigma) << poor.dump(2);
   EXPECT_GT(poor["datagrams_lost_to_aircraft"].get<int>(), 0);
   EXPECT_GT(poor["datagrams_lost_from_aircraft"].get<int>(), 0);
   const auto& f = summary["faults"][1];
   std::cout << "link outage: " << f.dump() << "\nmeasured: " << summary["measured"].dump() << "\n";
   ASSERT_FALSE(f["failsafe_after_cut_s"].is_null()) << f.dump(2);
-  // PX4 counts COM_OF_LOSS_T from the last setpoint, which left at most one 30 Hz period before the cut.
-  EXPECT_GE(f["failsafe_after_cut_s"].get<double>(), 1.0 - 0.034) << f.dump(2);
+  // PX4 counts COM_OF_LOSS_T from the last setpoint it received: never sooner than that, and within the margin
+  // of the cut. Right after the poor radio that last setpoint may be a few lost periods older than the cut.
+  ASSERT_FALSE(f["failsafe_after_last_setpoint_s"].is_null()) << f.dump(2);
+  EXPECT_GE(f["failsafe_after_last_setpoint_s"].get<double>(), 1.0 - 0.005) << f.dump(2);
   EXPECT_LE(f["failsafe_after_cut_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
   EXPECT_LE(f["gateway_link_down_after_cut_s"].get<double>(), 1.5 + 0.5) << f.dump(2);
   EXPECT_LE(f["gateway_link_up_after_restore_s"].get<double>(), 1.5) << f.dump(2);

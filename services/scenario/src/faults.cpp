@@ -119,6 +119,10 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
     shown_at = mode->wall_ns;
   if (auto down = first(link, [&](const LinkEvent& e) { return e.wall_ns >= cut_ns && !e.link_up; })) lost_at = down->wall_ns;
   if (auto up = first(link, [&](const LinkEvent& e) { return e.wall_ns >= restored_ns && e.link_up; })) back_at = up->wall_ns;
+  // PX4 times COM_OF_LOSS_T from the last setpoint it received, which may be older than the cut on a lossy link.
+  std::optional<int64_t> last_setpoint;
+  for (int64_t t : log.setpoints_forwarded)
+    if (t <= cut_ns) last_setpoint = t;
   int while_down = 0;
   if (lost_at)
     for (int64_t t : setpoint_stamps) while_down += t > *lost_at && t < restored_ns;
@@ -141,6 +145,8 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
   j["outage_s"] = seconds_between(cut_ns, restored_ns);
   j["bound_s"] = bound;
   j["failsafe_after_cut_s"] = delay_or_null(failsafe_at, cut_ns);
+  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
+  j["last_setpoint_before_cut_s"] = last_setpoint ? nlohmann::json(seconds_between(*last_setpoint, cut_ns)) : nlohmann::json();
   j["failsafe_mode_shown_after_cut_s"] = delay_or_null(shown_at, cut_ns);
   j["gateway_link_down_after_cut_s"] = delay_or_null(lost_at, cut_ns);
   j["gateway_link_up_after_restore_s"] = delay_or_null(back_at, restored_ns);
@@ -163,8 +169,11 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
     link_down += !e.link_up;
     disengaged += !e.engaged;
   }
-  int setpoints = 0;
-  for (int64_t t : after.setpoints_forwarded) setpoints += t >= begin_ns && t <= end_ns;
+  const auto in_window = [&](const std::vector<int64_t>& times) {
+    return static_cast<int>(std::count_if(times.begin(), times.end(), [&](int64_t t) { return t >= begin_ns && t <= end_ns; }));
+  };
+  const int offered = in_window(after.setpoints_offered), lost = in_window(after.setpoints_lost);
+  const int reached = in_window(after.setpoints_forwarded);  // by delivery, so the delay shifts a few across the end
   const double window_s = seconds_between(begin_ns, end_ns);
   if (left_offboard > 0 || failsafes > 0) failures.push_back("the aircraft left Offboard on a degraded link");
   if (link_down > 0) failures.push_back("the gateway reported the degraded link down");
@@ -173,7 +182,11 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
   nlohmann::json j;
   j["fault"] = "link_degrade";
   j["window_s"] = window_s;
-  j["setpoint_rate_at_aircraft_hz"] = window_s > 0 ? setpoints / window_s : 0.0;
+  j["setpoints_from_gateway"] = offered;
+  j["setpoints_lost"] = lost;
+  j["setpoints_at_aircraft"] = reached;
+  j["setpoint_rate_from_gateway_hz"] = window_s > 0 ? offered / window_s : 0.0;
+  j["setpoint_rate_at_aircraft_hz"] = window_s > 0 ? reached / window_s : 0.0;
   j["datagrams_lost_to_aircraft"] = after.dropped_up - before.dropped_up;
   j["datagrams_lost_from_aircraft"] = after.dropped_down - before.dropped_down;
   j["aircraft_mode_changes"] = left_offboard;

@@ -12,6 +12,7 @@ namespace {
 namespace mav = vdt::mavlink;
 namespace mr = vdt::mavlink_router;
 using vdt::runtime::wall_clock_ns;
+constexpr std::mt19937::result_type up_seed = 20261213, down_seed = 20261214;
 }  // namespace
 
 LinkRelay::LinkRelay(uint16_t aircraft_port)
@@ -24,16 +25,20 @@ void LinkRelay::impair(const LinkImpairment& i) {
   std::lock_guard lock(mutex_);
   impairment_ = i;
   lose_ = std::bernoulli_distribution(i.loss_ratio);
+  up_random_.seed(up_seed);
+  down_random_.seed(down_seed);
 }
 
-bool LinkRelay::pass(std::span<const uint8_t> datagram, mr::UdpSocket& via, const mr::Ipv4Address& to) {
-  if (lose_(random_)) return false;
+bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, mr::UdpSocket& via,
+                     const mr::Ipv4Address& to, bool setpoint) {
+  if (impairment_.loss_ratio > 0.0 && lose_(random)) return false;
   if (impairment_.delay_s > 0.0) {
     const auto due = std::chrono::steady_clock::now() +
                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(impairment_.delay_s));
-    delayed_.push_back({due, {datagram.begin(), datagram.end()}, &via, to});
+    delayed_.push_back({due, {datagram.begin(), datagram.end()}, &via, to, setpoint});
   } else {
     (void)via.send_to(datagram, to);
+    if (setpoint) log_.setpoints_forwarded.push_back(wall_clock_ns());
   }
   return true;
 }
@@ -43,6 +48,7 @@ void LinkRelay::flush_due() {
   const auto now = std::chrono::steady_clock::now();
   while (!delayed_.empty() && delayed_.front().due <= now) {
     (void)delayed_.front().via->send_to(delayed_.front().bytes, delayed_.front().to);
+    if (delayed_.front().setpoint) log_.setpoints_forwarded.push_back(wall_clock_ns());
     delayed_.pop_front();
   }
 }
@@ -81,20 +87,27 @@ void LinkRelay::loop(std::stop_token stop) {
 
 void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  const bool forward = !cut_ && pass(datagram, to_aircraft_, aircraft_);
-  if (!forward) ++log_.dropped_up;
+  bool setpoint = false;
+  std::vector<mav::Px4Mode> modes;
   up_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (mav::decode<mav::SetPositionTargetLocalNed>(f)) {
-      if (forward) log_.setpoints_forwarded.push_back(at);
+      setpoint = true;
     } else if (auto c = mav::decode<mav::CommandLong>(f)) {
-      if (auto m = mav::px4_mode_from_command(*c)) log_.mode_commands.push_back({at, *m, forward});
+      if (auto m = mav::px4_mode_from_command(*c)) modes.push_back(*m);
     }
   });
+  if (setpoint) log_.setpoints_offered.push_back(at);
+  const bool forward = !cut_ && pass(datagram, up_random_, to_aircraft_, aircraft_, setpoint);
+  if (!forward) {
+    ++log_.dropped_up;
+    if (setpoint) log_.setpoints_lost.push_back(at);
+  }
+  for (const auto m : modes) log_.mode_commands.push_back({at, m, forward});
 }
 
 void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, to_gateway_, *gateway_);
+  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, to_gateway_, *gateway_, false);
   if (!forward) ++log_.dropped_down;
   down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (auto hb = mav::decode<mav::Heartbeat>(f)) {

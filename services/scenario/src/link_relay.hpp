@@ -41,7 +41,9 @@ struct RelayLog {
     int64_t wall_ns;
     std::string text;
   };
-  std::vector<int64_t> setpoints_forwarded;  // SET_POSITION_TARGET_LOCAL_NED handed to the aircraft (arrival)
+  std::vector<int64_t> setpoints_offered;    // SET_POSITION_TARGET_LOCAL_NED from the gateway, lost or not
+  std::vector<int64_t> setpoints_lost;       // those the relay dropped (cut or impaired), when offered
+  std::vector<int64_t> setpoints_forwarded;  // those handed on to the aircraft, when (after any added delay)
   std::vector<ModeCommand> mode_commands;    // DO_SET_MODE from the gateway
   std::vector<Ack> acks;                     // COMMAND_ACK from the aircraft
   std::vector<Mode> aircraft_modes;          // each HEARTBEAT whose mode or armed flag changed
@@ -49,7 +51,8 @@ struct RelayLog {
   uint64_t dropped_up = 0, dropped_down = 0;  // datagrams lost (cut, or impaired)
 };
 
-// Both directions alike. Seeded: the same scenario loses the same datagrams.
+// Both directions alike. Each direction draws from its own generator, seeded afresh by every impair(), so the
+// n-th datagram after the impairment starts has the same fate in every run, whatever the other direction does.
 struct LinkImpairment {
   double loss_ratio = 0.0;  // 0..1, each datagram independently
   double delay_s = 0.0;     // added to every datagram that is not lost
@@ -71,8 +74,10 @@ class LinkRelay {
   void loop(std::stop_token stop);
   void from_gateway(std::span<const uint8_t> datagram, int64_t at);
   void from_aircraft(std::span<const uint8_t> datagram, int64_t at);
-  // False when the datagram is lost; else sent now or queued for its delay (relay thread only).
-  bool pass(std::span<const uint8_t> datagram, mavlink_router::UdpSocket& via, const mavlink_router::Ipv4Address& to);
+  // False when the datagram is lost; else sent now or queued for its delay (relay thread only). A setpoint's
+  // delivery is logged when it actually leaves for the aircraft.
+  bool pass(std::span<const uint8_t> datagram, std::mt19937& random, mavlink_router::UdpSocket& via,
+            const mavlink_router::Ipv4Address& to, bool setpoint);
   void flush_due();
 
   struct Delayed {
@@ -80,6 +85,7 @@ class LinkRelay {
     std::vector<uint8_t> bytes;
     mavlink_router::UdpSocket* via;
     mavlink_router::Ipv4Address to;
+    bool setpoint;
   };
 
   mavlink_router::UdpSocket to_gateway_, to_aircraft_;
@@ -88,7 +94,7 @@ class LinkRelay {
   mavlink::StreamParser up_parser_, down_parser_;
   std::atomic<bool> cut_{false};
   LinkImpairment impairment_;  // under mutex_
-  std::mt19937 random_{20261213};
+  std::mt19937 up_random_, down_random_;  // under mutex_
   std::bernoulli_distribution lose_{0.0};
   std::deque<Delayed> delayed_;  // relay thread only; FIFO, as the delay is the same for all
   mutable std::mutex mutex_;

@@ -1,8 +1,8 @@
 // The whole tele-operation loop with real processes: vdt-scenario starts vehicle-sim (on a free UDP port),
 // aerodb-service, flight-dynamics, d2p-gateway and the recorder on the test's DDS domain, engages, flies a short
 // square, lands, stops them all and writes its report. The test checks the report's figures against the seed's
-// requirements and the stated bounds; two more runs break the loop on purpose (the twin killed, the radio link
-// cut) and check what the aircraft and the gateway did about it, as measured at the aircraft's side of the link.
+// requirements and the stated bounds; three more runs break the loop on purpose (the twin killed, the radio link
+// poor then cut, the gateway killed and restarted) and check what the aircraft and the gateway did about it, as measured at the aircraft's side of the link.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -82,6 +82,13 @@ class ScenarioTest : public ::testing::Test {
     return nlohmann::json::parse(read_text(dir_ / "run" / "scenario_summary.json"));
   }
 
+  // A fault run: the steps with the link relay; it must pass.
+  nlohmann::json run_fault_scenario(const std::string& steps, vdt::testing::RunResult& r) {
+    auto summary = run_scenario(write_scenario(steps, "  link: {relay: true}\n"), r);
+    EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+    return summary;
+  }
+
   fs::path dir_;
 };
 
@@ -127,15 +134,13 @@ TEST_F(ScenarioTest, SquareFlightEndToEnd) {
 // aircraft must hold within COM_OF_LOSS_T (1.0 s in config/vehicle-sim.yaml) plus 0.5 s, and no setpoint may
 // reach it after the twin's newest state went stale (0.3 s). Judged at the aircraft's side of the link.
 TEST_F(ScenarioTest, TwinKilledMidFlightHoldsTheAircraftAndNothingStaleReachesIt) {
-  const auto scenario = write_scenario(
+  vdt::testing::RunResult r;
+  const auto summary = run_fault_scenario(
       "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
       "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
       "    - {name: twin-dies, kind: kill_twin, duration_s: 3}\n"
       "    - {name: down, kind: aircraft_land, duration_s: 30}\n",
-      "  link: {relay: true}\n");
-  vdt::testing::RunResult r;
-  const auto summary = run_scenario(scenario, r);
-  EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+      r);
   ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
   const auto& f = summary["faults"][0];
   std::cout << "twin killed: " << f.dump() << "\n";
@@ -150,25 +155,24 @@ TEST_F(ScenarioTest, TwinKilledMidFlightHoldsTheAircraftAndNothingStaleReachesIt
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "aerodb-service", "vehicle-sim"});
 }
 
-// First a poor radio for 4 s (20 % of the datagrams lost each way, 50 ms added): the loop rides it out, the
+// First a poor radio for 4 s (20 % of the datagrams lost each way, 50 to 150 ms added, so they also overtake
+// each other): the loop rides it out, the
 // aircraft stays in Offboard, the gateway engaged. Then the link drops for 3 s and comes back: the aircraft's
 // own offboard-loss failsafe within COM_OF_LOSS_T plus 0.5 s, the gateway sees the link go down and stops
 // streaming (nothing sent while it knows the link is down), sees it come back, and only an explicit ENGAGE
 // drives the aircraft again; after that the aircraft follows the twin as before and lands.
 TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
-  const auto scenario = write_scenario(
+  vdt::testing::RunResult r;
+  const auto summary = run_fault_scenario(
       "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
       "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
-      "    - {name: poor-radio, kind: link_degrade, loss_ratio: 0.2, delay_s: 0.05, duration_s: 4}\n"
+      "    - {name: poor-radio, kind: link_degrade, loss_ratio: 0.2, delay_s: 0.05, jitter_s: 0.1, duration_s: 4}\n"
       "    - {name: radio-drop, kind: link_outage, duration_s: 3}\n"
       "    - {name: re-engage, kind: engage, duration_s: 20}\n"
       "    - {name: west, kind: velocity, velocity_ned_mps: [0, -3, 0], duration_s: 5}\n"
       "    - {name: hold, kind: hold, duration_s: 3}\n"
       "    - {name: land, kind: land, duration_s: 25}\n",
-      "  link: {relay: true}\n");
-  vdt::testing::RunResult r;
-  const auto summary = run_scenario(scenario, r);
-  EXPECT_TRUE(summary["passed"].get<bool>()) << summary.dump(2);
+      r);
   ASSERT_EQ(summary["faults"].size(), 2u) << summary.dump(2);
   const auto& poor = summary["faults"][0];
   std::cout << "poor link: " << poor.dump() << "\n";
@@ -178,8 +182,9 @@ TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   // that. The loss is drawn per datagram, so its share of ~120 setpoints is binomial: 20 % within 4.5 sigma.
   EXPECT_NEAR(poor["setpoint_rate_from_gateway_hz"].get<double>(), 30.0, 1.0) << poor.dump(2);
   const int offered = poor["setpoints_from_gateway"].get<int>(), lost = poor["setpoints_lost"].get<int>();
-  // Counted at delivery, so the 50 ms delay moves one or two across the end of the window.
-  EXPECT_NEAR(poor["setpoints_at_aircraft"].get<int>(), offered - lost, 30 * 0.05 + 1) << poor.dump(2);
+  // Counted at delivery, so the delay moves a few across the end of the window.
+  EXPECT_NEAR(poor["setpoints_at_aircraft"].get<int>(), offered - lost, 30 * 0.15 + 1) << poor.dump(2);
+  EXPECT_GT(poor["setpoints_out_of_order"].get<int>(), 0) << "the jitter reorders them" << poor.dump(2);
   ASSERT_GT(offered, 0) << poor.dump(2);
   const double share = static_cast<double>(lost) / offered, sigma = std::sqrt(0.2 * 0.8 / offered);
   EXPECT_NEAR(share, 0.2, 4.5 * sigma) << poor.dump(2);
@@ -203,6 +208,51 @@ TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   EXPECT_LE(m["setpoint_rate_max_1s_hz"].get<double>(), 31.0) << m.dump(2);
   EXPECT_LT(m["sync_position_error_m"]["max"].get<double>(), 4.5) << "re-anchored: they start together again";
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
+}
+
+// The gateway's machine dies mid-flight (kill -9 of d2p-gateway): nobody tells the aircraft, so it must leave
+// Offboard on its own within COM_OF_LOSS_T of its last setpoint (and COM_OF_LOSS_T plus 0.5 s of the kill). A new
+// gateway started 2 s later must hear the aircraft and then leave it alone (no setpoint, no mode command) until
+// the operator's ENGAGE; after that the aircraft follows the twin again and lands.
+TEST_F(ScenarioTest, GatewayCrashLeavesTheAircraftToItsFailsafeAndARestartedGatewayWaitsForEngage) {
+  vdt::testing::RunResult r;
+  const auto summary = run_fault_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 4}\n"
+      "    - {name: gateway-dies, kind: kill_gateway, restart: true, duration_s: 2}\n"
+      "    - {name: re-engage, kind: engage, duration_s: 20}\n"
+      "    - {name: west, kind: velocity, velocity_ned_mps: [0, -3, 0], duration_s: 4}\n"
+      "    - {name: land, kind: land, duration_s: 25}\n",
+      r);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
+  const auto& f = summary["faults"][0];
+  std::cout << "gateway killed: " << f.dump() << "\nmeasured: " << summary["measured"].dump() << "\n";
+  ASSERT_FALSE(f["failsafe_after_last_setpoint_s"].is_null()) << f.dump(2);
+  EXPECT_GE(f["failsafe_after_last_setpoint_s"].get<double>(), 1.0 - 0.005) << f.dump(2);
+  EXPECT_LE(f["failsafe_after_kill_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
+  EXPECT_LE(f["failsafe_mode_shown_after_kill_s"].get<double>(), 1.0 + 0.5 + 1.0) << f.dump(2);
+  EXPECT_EQ(f["setpoints_after_kill"].get<int>(), 0) << f.dump(2);
+  ASSERT_FALSE(f["restarted_gateway_link_up_after_s"].is_null()) << f.dump(2);
+  EXPECT_EQ(f["mode_commands_after_restart"].get<int>(), 0) << f.dump(2);
+  const auto& m = summary["measured"];
+  EXPECT_EQ(m["engaged_windows"].get<int>(), 2) << "engaged before the crash and again after the ENGAGE";
+  EXPECT_GE(m["setpoint_rate_min_1s_hz"].get<double>(), 29.0) << m.dump(2);
+  EXPECT_LT(m["sync_position_error_m"]["max"].get<double>(), 4.5) << "re-anchored: they start together again";
+  EXPECT_NE(r.out.find("d2p-gateway was killed by the scenario"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "d2p-gateway.2.log")) << "the restarted gateway's own log";
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
+}
+
+// What the README and docs/SCENARIO.md tell a user to run must at least be a valid scenario.
+TEST_F(ScenarioTest, ShippedScenariosAreValid) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(VDT_SOURCE_DIR) / "config" / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    const auto r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", e.path().string(), "--check-config"});
+    EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.out << r.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4) << "square, twin-kill, link-loss, gateway-crash";
 }
 
 TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {

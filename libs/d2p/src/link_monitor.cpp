@@ -27,17 +27,29 @@ double LinkMonitor::setpoint_rate_hz(SteadyClock::time_point now) {
 void LinkMonitor::telemetry_frame(std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq,
                                   SteadyClock::time_point t) {
   last_telemetry_ = t;
-  ++received_;
   const auto key = static_cast<std::uint16_t>((sysid << 8U) | compid);
-  const auto it = last_seq_.find(key);
-  if (it != last_seq_.end()) {
-    const auto gap = static_cast<std::uint8_t>(seq - it->second - 1U);  // frames skipped, modulo 256
-    // A huge "gap" is a duplicate or a reordered frame, not 200 lost frames: PX4 over UDP does reorder.
-    if (gap < 128U) lost_ += gap;
-    it->second = seq;
-  } else {
-    last_seq_.emplace(key, seq);
+  const auto [it, first] = sequences_.try_emplace(key, SequenceWindow{seq, 1});
+  if (first) {
+    ++received_;
+    return;
   }
+  SequenceWindow& w = it->second;
+  const auto ahead = static_cast<std::uint8_t>(seq - w.newest);  // modulo 256
+  if (ahead == 0) return;                                        // a duplicate of the newest
+  if (ahead < 128U) {
+    lost_ += ahead - 1U;  // the frames skipped, until one of them comes late
+    w.seen = ahead >= 64U ? 1U : (w.seen << ahead) | 1U;
+    w.newest = seq;
+    ++received_;
+    return;
+  }
+  const unsigned behind = 256U - ahead;  // PX4 over UDP does reorder
+  if (behind >= 64U) return;             // too old to tell from a duplicate: ignored
+  const std::uint64_t bit = std::uint64_t{1} << behind;
+  if (w.seen & bit) return;  // a duplicate
+  w.seen |= bit;
+  ++received_;
+  if (lost_ > 0) --lost_;  // it was counted lost when a newer frame overtook it
 }
 
 double LinkMonitor::telemetry_loss_ratio() const noexcept {

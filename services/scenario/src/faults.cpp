@@ -38,6 +38,30 @@ void require_within(const char* what, std::optional<int64_t> at, int64_t from, d
                        fixed(bound_s) + " s");
   }
 }
+
+// What the aircraft did on its own after `since_ns`: its failsafe STATUSTEXT and the COM_OBL_RC_ACT mode in its
+// HEARTBEAT; and the last setpoint it had got by then, from which PX4 times COM_OF_LOSS_T.
+struct AircraftFallback {
+  std::optional<int64_t> failsafe_at, shown_at, last_setpoint;
+};
+AircraftFallback aircraft_fallback(const RelayLog& log, int64_t since_ns, const FaultBounds& b) {
+  AircraftFallback f;
+  if (auto text = first(log.status_texts, [&](const auto& t) {
+        return t.wall_ns >= since_ns && t.text.find("ailsafe") != std::string::npos;
+      }))
+    f.failsafe_at = text->wall_ns;
+  if (auto mode = first(log.aircraft_modes, [&](const auto& m) {
+        return m.wall_ns >= since_ns && m.custom_mode == mav::encode_px4_custom_mode(b.loss_mode);
+      }))
+    f.shown_at = mode->wall_ns;
+  for (int64_t t : log.setpoints_forwarded)
+    if (t <= since_ns) f.last_setpoint = t;
+  return f;
+}
+
+nlohmann::json since_or_null(std::optional<int64_t> from, int64_t to) {
+  return from ? nlohmann::json(seconds_between(*from, to)) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 FaultBounds read_fault_bounds(const std::filesystem::path& vehicle_sim_config,
@@ -108,21 +132,10 @@ nlohmann::json assess_twin_kill(const RelayLog& log, int64_t killed_ns, int64_t 
 nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t restored_ns,
                                   const std::vector<LinkEvent>& link, const std::vector<int64_t>& setpoint_stamps,
                                   const FaultBounds& b, std::vector<std::string>& failures) {
-  std::optional<int64_t> failsafe_at, shown_at, lost_at, back_at;
-  if (auto text = first(log.status_texts, [&](const auto& t) {
-        return t.wall_ns >= cut_ns && t.text.find("ailsafe") != std::string::npos;
-      }))
-    failsafe_at = text->wall_ns;
-  if (auto mode = first(log.aircraft_modes, [&](const auto& m) {
-        return m.wall_ns >= cut_ns && m.custom_mode == mav::encode_px4_custom_mode(b.loss_mode);
-      }))
-    shown_at = mode->wall_ns;
+  const auto [failsafe_at, shown_at, last_setpoint] = aircraft_fallback(log, cut_ns, b);
+  std::optional<int64_t> lost_at, back_at;
   if (auto down = first(link, [&](const LinkEvent& e) { return e.wall_ns >= cut_ns && !e.link_up; })) lost_at = down->wall_ns;
   if (auto up = first(link, [&](const LinkEvent& e) { return e.wall_ns >= restored_ns && e.link_up; })) back_at = up->wall_ns;
-  // PX4 times COM_OF_LOSS_T from the last setpoint it received, which may be older than the cut on a lossy link.
-  std::optional<int64_t> last_setpoint;
-  for (int64_t t : log.setpoints_forwarded)
-    if (t <= cut_ns) last_setpoint = t;
   int while_down = 0;
   if (lost_at)
     for (int64_t t : setpoint_stamps) while_down += t > *lost_at && t < restored_ns;
@@ -145,14 +158,56 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
   j["outage_s"] = seconds_between(cut_ns, restored_ns);
   j["bound_s"] = bound;
   j["failsafe_after_cut_s"] = delay_or_null(failsafe_at, cut_ns);
+  // On a lossy link the last setpoint may be a few periods older than the cut.
   j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
-  j["last_setpoint_before_cut_s"] = last_setpoint ? nlohmann::json(seconds_between(*last_setpoint, cut_ns)) : nlohmann::json();
+  j["last_setpoint_before_cut_s"] = since_or_null(last_setpoint, cut_ns);
   j["failsafe_mode_shown_after_cut_s"] = delay_or_null(shown_at, cut_ns);
   j["gateway_link_down_after_cut_s"] = delay_or_null(lost_at, cut_ns);
   j["gateway_link_up_after_restore_s"] = delay_or_null(back_at, restored_ns);
   j["setpoints_sent_while_link_down"] = while_down;
   j["datagrams_lost_to_aircraft"] = log.dropped_up;
   j["datagrams_lost_from_aircraft"] = log.dropped_down;
+  return j;
+}
+
+nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64_t end_ns,
+                                   const std::optional<GatewayRestart>& restart, const FaultBounds& b,
+                                   std::vector<std::string>& failures) {
+  const auto [failsafe_at, shown_at, last_setpoint] = aircraft_fallback(log, killed_ns, b);
+  const int64_t dead_at = killed_ns + static_cast<int64_t>(b.transit_s * 1e9);  // what it sent just before
+  const auto after_kill = std::count_if(log.setpoints_forwarded.begin(), log.setpoints_forwarded.end(),
+                                        [&](int64_t t) { return t > dead_at && t <= end_ns; });
+  int mode_commands_after_restart = 0;
+  if (restart)
+    for (const auto& m : log.mode_commands) mode_commands_after_restart += m.wall_ns >= restart->started_ns && m.wall_ns <= end_ns;
+
+  const double bound = b.of_loss_timeout_s + b.margin_s;
+  require_within("the aircraft's offboard-loss failsafe after the gateway was killed", failsafe_at, killed_ns, bound,
+                 failures);
+  require_within("the failsafe mode shown in the aircraft's HEARTBEAT after the gateway was killed", shown_at,
+                 killed_ns, bound + b.heartbeat_period_s, failures);
+  if (after_kill > 0)
+    failures.push_back(std::to_string(after_kill) + " setpoint(s) reached the aircraft after the gateway was killed" +
+                       (restart ? " (the restarted gateway must wait for ENGAGE)" : ""));
+  if (mode_commands_after_restart > 0)
+    failures.push_back("the restarted gateway sent " + std::to_string(mode_commands_after_restart) +
+                       " mode command(s) before it was asked to ENGAGE");
+
+  nlohmann::json j;
+  j["fault"] = "kill_gateway";
+  j["killed_ns"] = killed_ns;
+  j["bound_s"] = bound;
+  j["last_setpoint_before_kill_s"] = since_or_null(last_setpoint, killed_ns);
+  j["failsafe_after_kill_s"] = delay_or_null(failsafe_at, killed_ns);
+  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
+  j["failsafe_mode_shown_after_kill_s"] = delay_or_null(shown_at, killed_ns);
+  j["setpoints_after_kill"] = after_kill;
+  if (restart) {
+    j["restarted_after_kill_s"] = seconds_between(killed_ns, restart->started_ns);
+    j["restarted_gateway_running_after_s"] = delay_or_null(restart->running_ns, restart->started_ns);
+    j["restarted_gateway_link_up_after_s"] = delay_or_null(restart->link_up_ns, restart->started_ns);
+    j["mode_commands_after_restart"] = mode_commands_after_restart;
+  }
   return j;
 }
 
@@ -185,6 +240,7 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
   j["setpoints_from_gateway"] = offered;
   j["setpoints_lost"] = lost;
   j["setpoints_at_aircraft"] = reached;
+  j["setpoints_out_of_order"] = after.setpoints_out_of_order - before.setpoints_out_of_order;
   j["setpoint_rate_from_gateway_hz"] = window_s > 0 ? offered / window_s : 0.0;
   j["setpoint_rate_at_aircraft_hz"] = window_s > 0 ? reached / window_s : 0.0;
   j["datagrams_lost_to_aircraft"] = after.dropped_up - before.dropped_up;

@@ -1,11 +1,13 @@
 // What a fault step must lead to, checked against what the relay saw reach and leave the aircraft and what the
 // bus said: the twin killed -> Hold at the aircraft within COM_OF_LOSS_T plus a margin and no setpoint after
 // the twin's state went stale; the link cut -> the aircraft's own failsafe within COM_OF_LOSS_T plus a margin,
-// the gateway sees the loss and stops, and sees the link come back.
+// the gateway sees the loss and stops, and sees the link come back; the gateway killed -> the aircraft's own
+// failsafe, and a restarted gateway that waits for ENGAGE.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,17 @@ nlohmann::json assess_twin_kill(const RelayLog& log, int64_t killed_ns, int64_t 
 nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t restored_ns,
                                   const std::vector<LinkEvent>& link, const std::vector<int64_t>& setpoint_stamps,
                                   const FaultBounds& b, std::vector<std::string>& failures);
+
+// The gateway killed (SIGKILL) while engaged: the aircraft must fall back on its own (COM_OF_LOSS_T, timed
+// from the last setpoint it got), nothing may reach it after the kill, and a gateway started again must stay
+// quiet (no setpoint, no mode command) until it is asked to ENGAGE. `restart` is null without a restart.
+struct GatewayRestart {
+  int64_t started_ns = 0;
+  std::optional<int64_t> running_ns, link_up_ns;  // its ServiceHealth RUNNING, its LinkStatus link_up
+};
+nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64_t end_ns,
+                                   const std::optional<GatewayRestart>& restart, const FaultBounds& b,
+                                   std::vector<std::string>& failures);
 
 // A poor but usable link (loss_ratio, delay_s): the loop must ride it out. Fails if the aircraft left
 // Offboard or the gateway saw the link down or left ENGAGED between `begin_ns` and `end_ns`.

@@ -25,32 +25,51 @@ void LinkRelay::impair(const LinkImpairment& i) {
   std::lock_guard lock(mutex_);
   impairment_ = i;
   lose_ = std::bernoulli_distribution(i.loss_ratio);
+  jitter_ = std::uniform_real_distribution<double>(0.0, i.jitter_s);
   up_random_.seed(up_seed);
   down_random_.seed(down_seed);
 }
 
 bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, mr::UdpSocket& via,
-                     const mr::Ipv4Address& to, bool setpoint) {
+                     const mr::Ipv4Address& to, std::optional<uint32_t> setpoint_ms) {
   if (impairment_.loss_ratio > 0.0 && lose_(random)) return false;
-  if (impairment_.delay_s > 0.0) {
+  const double delay_s = impairment_.delay_s + (impairment_.jitter_s > 0.0 ? jitter_(random) : 0.0);
+  if (delay_s > 0.0) {
     const auto due = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(impairment_.delay_s));
-    delayed_.push_back({due, {datagram.begin(), datagram.end()}, &via, to, setpoint});
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(delay_s));
+    delayed_.emplace(due, Delayed{{datagram.begin(), datagram.end()}, &via, to, setpoint_ms});
   } else {
     (void)via.send_to(datagram, to);
-    if (setpoint) log_.setpoints_forwarded.push_back(wall_clock_ns());
+    delivered(setpoint_ms);
   }
   return true;
+}
+
+void LinkRelay::delivered(std::optional<uint32_t> setpoint_ms) {
+  if (!setpoint_ms) return;
+  log_.setpoints_forwarded.push_back(wall_clock_ns());
+  if (last_setpoint_ms_ && *setpoint_ms < *last_setpoint_ms_) {
+    ++log_.setpoints_out_of_order;
+    return;
+  }
+  last_setpoint_ms_ = setpoint_ms;
 }
 
 void LinkRelay::flush_due() {
   std::lock_guard lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  while (!delayed_.empty() && delayed_.front().due <= now) {
-    (void)delayed_.front().via->send_to(delayed_.front().bytes, delayed_.front().to);
-    if (delayed_.front().setpoint) log_.setpoints_forwarded.push_back(wall_clock_ns());
-    delayed_.pop_front();
+  while (!delayed_.empty() && delayed_.begin()->first <= now) {
+    const Delayed& d = delayed_.begin()->second;
+    (void)d.via->send_to(d.bytes, d.to);
+    delivered(d.setpoint_ms);
+    delayed_.erase(delayed_.begin());
   }
+}
+
+void LinkRelay::new_gateway(const mr::Ipv4Address& from) {
+  std::lock_guard lock(mutex_);
+  gateway_ = from;
+  last_setpoint_ms_.reset();  // its time_boot_ms starts again
 }
 
 RelayLog LinkRelay::log() const {
@@ -73,7 +92,7 @@ void LinkRelay::loop(std::stop_token stop) {
     for (;;) {
       const auto r = to_gateway_.receive(buf);
       if (r.status != mr::IoStatus::done) break;
-      gateway_ = r.from;  // the gateway's client socket; it does not move while it runs
+      if (gateway_ != r.from) new_gateway(r.from);  // its client socket: a restarted gateway has a new one
       from_gateway({buf.data(), r.size}, wall_clock_ns());
     }
     for (;;) {
@@ -87,27 +106,27 @@ void LinkRelay::loop(std::stop_token stop) {
 
 void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  bool setpoint = false;
+  std::optional<uint32_t> setpoint_ms;
   std::vector<mav::Px4Mode> modes;
   up_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
-    if (mav::decode<mav::SetPositionTargetLocalNed>(f)) {
-      setpoint = true;
+    if (auto sp = mav::decode<mav::SetPositionTargetLocalNed>(f)) {
+      setpoint_ms = sp->time_boot_ms;
     } else if (auto c = mav::decode<mav::CommandLong>(f)) {
       if (auto m = mav::px4_mode_from_command(*c)) modes.push_back(*m);
     }
   });
-  if (setpoint) log_.setpoints_offered.push_back(at);
-  const bool forward = !cut_ && pass(datagram, up_random_, to_aircraft_, aircraft_, setpoint);
+  if (setpoint_ms) log_.setpoints_offered.push_back(at);
+  const bool forward = !cut_ && pass(datagram, up_random_, to_aircraft_, aircraft_, setpoint_ms);
   if (!forward) {
     ++log_.dropped_up;
-    if (setpoint) log_.setpoints_lost.push_back(at);
+    if (setpoint_ms) log_.setpoints_lost.push_back(at);
   }
   for (const auto m : modes) log_.mode_commands.push_back({at, m, forward});
 }
 
 void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, to_gateway_, *gateway_, false);
+  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, to_gateway_, *gateway_, std::nullopt);
   if (!forward) ++log_.dropped_down;
   down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (auto hb = mav::decode<mav::Heartbeat>(f)) {

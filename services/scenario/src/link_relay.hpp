@@ -8,7 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <deque>
+#include <map>
+#include <optional>
 #include <mutex>
 #include <random>
 #include <string>
@@ -44,6 +45,7 @@ struct RelayLog {
   std::vector<int64_t> setpoints_offered;    // SET_POSITION_TARGET_LOCAL_NED from the gateway, lost or not
   std::vector<int64_t> setpoints_lost;       // those the relay dropped (cut or impaired), when offered
   std::vector<int64_t> setpoints_forwarded;  // those handed on to the aircraft, when (after any added delay)
+  uint64_t setpoints_out_of_order = 0;       // handed on after a newer one (time_boot_ms), by the jitter
   std::vector<ModeCommand> mode_commands;    // DO_SET_MODE from the gateway
   std::vector<Ack> acks;                     // COMMAND_ACK from the aircraft
   std::vector<Mode> aircraft_modes;          // each HEARTBEAT whose mode or armed flag changed
@@ -56,6 +58,7 @@ struct RelayLog {
 struct LinkImpairment {
   double loss_ratio = 0.0;  // 0..1, each datagram independently
   double delay_s = 0.0;     // added to every datagram that is not lost
+  double jitter_s = 0.0;    // plus a uniform 0..jitter_s of its own, so datagrams overtake each other
 };
 
 class LinkRelay {
@@ -77,26 +80,29 @@ class LinkRelay {
   // False when the datagram is lost; else sent now or queued for its delay (relay thread only). A setpoint's
   // delivery is logged when it actually leaves for the aircraft.
   bool pass(std::span<const uint8_t> datagram, std::mt19937& random, mavlink_router::UdpSocket& via,
-            const mavlink_router::Ipv4Address& to, bool setpoint);
+            const mavlink_router::Ipv4Address& to, std::optional<uint32_t> setpoint_ms);
   void flush_due();
+  void new_gateway(const mavlink_router::Ipv4Address& from);
+  void delivered(std::optional<uint32_t> setpoint_ms);
 
   struct Delayed {
-    std::chrono::steady_clock::time_point due;
     std::vector<uint8_t> bytes;
     mavlink_router::UdpSocket* via;
     mavlink_router::Ipv4Address to;
-    bool setpoint;
+    std::optional<uint32_t> setpoint_ms;  // a setpoint's time_boot_ms
   };
 
   mavlink_router::UdpSocket to_gateway_, to_aircraft_;
   mavlink_router::Ipv4Address aircraft_;
-  std::optional<mavlink_router::Ipv4Address> gateway_;
+  std::optional<mavlink_router::Ipv4Address> gateway_;  // relay thread only
   mavlink::StreamParser up_parser_, down_parser_;
   std::atomic<bool> cut_{false};
   LinkImpairment impairment_;  // under mutex_
   std::mt19937 up_random_, down_random_;  // under mutex_
   std::bernoulli_distribution lose_{0.0};
-  std::deque<Delayed> delayed_;  // relay thread only; FIFO, as the delay is the same for all
+  std::uniform_real_distribution<double> jitter_{0.0, 0.0};
+  std::multimap<std::chrono::steady_clock::time_point, Delayed> delayed_;  // by due time; under mutex_
+  std::optional<uint32_t> last_setpoint_ms_;                                // the newest handed on
   mutable std::mutex mutex_;
   RelayLog log_;
   std::optional<std::pair<uint32_t, bool>> last_mode_;

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <regex>
@@ -38,15 +39,17 @@ void Runner::say(const std::string& line) {
 }
 
 Child& Runner::start(const std::string& program, std::vector<std::string> args) {
-  children_.push_back(std::make_unique<Child>(program, bin_dir_ / program, args, run_dir_ / (program + ".log")));
+  const auto earlier = std::count_if(children_.begin(), children_.end(), [&](const auto& c) { return c->name() == program; });
+  const std::string log = earlier == 0 ? program + ".log" : program + "." + std::to_string(earlier + 1) + ".log";
+  children_.push_back(std::make_unique<Child>(program, bin_dir_ / program, args, run_dir_ / log));
   say("started " + program + " (pid " + std::to_string(children_.back()->pid()) + ", log " +
       children_.back()->log_file().string() + ")");
   return *children_.back();
 }
 
 Child* Runner::child(const std::string& name) {
-  for (auto& c : children_)
-    if (c->name() == name) return c.get();
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it)
+    if ((*it)->name() == name) return it->get();
   return nullptr;
 }
 
@@ -226,7 +229,7 @@ int Runner::run() {
     gateway_port = relay_->gateway_port();
     say("link relay on udp 127.0.0.1:" + std::to_string(gateway_port) + " (the gateway's aircraft endpoint)");
   }
-  const auto gateway_cfg = gateway_config_for(gateway_port);
+  gateway_config_ = gateway_config_for(gateway_port);
   bounds_ = read_fault_bounds(cfg_.vehicle_sim_config, cfg_.gateway_config, cfg_.fault_margin_s);
 
   bus::Reader<msg::ServiceHealth> health(ctx_.bus(), bus::topics::service_health,
@@ -275,7 +278,7 @@ int Runner::run() {
 
   auto& aerodb = start("aerodb-service", {"--config", cfg_.aerodb_config.string()});
   auto& fd = start("flight-dynamics", {"--config", cfg_.flight_dynamics_config.string()});
-  auto& gw = start("d2p-gateway", {"--config", gateway_cfg.string()});
+  auto& gw = start("d2p-gateway", {"--config", gateway_config_.string()});
   auto& rec = start("recorder", {"--config", cfg_.recorder_config.string(), "--output-dir", (run_dir_ / "recording").string()});
   const std::vector<std::pair<std::string, pid_t>> services{
       {"aerodb-service", aerodb.pid()}, {"flight-dynamics", fd.pid()}, {"d2p-gateway", gw.pid()}, {"recorder", rec.pid()}};

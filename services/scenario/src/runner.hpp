@@ -52,7 +52,7 @@ class Runner {
 
  private:
   Child& start(const std::string& program, std::vector<std::string> args);
-  Child* child(const std::string& name);
+  Child* child(const std::string& name);  // the newest of that name (a restarted part replaces the killed one)
   bool all_alive();
   template <class Pred>
   bool wait_until(Pred pred, double timeout_s, const std::string& what);
@@ -70,7 +70,10 @@ class Runner {
   void fly(bus::Writer<msg::OperatorCommand>& commands);
   void send_operator_command(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
   void run_operator_step(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
+  std::optional<int64_t> kill_part(const std::string& name, const Step& st);
   void kill_twin(const Step& st);
+  void kill_gateway(const Step& st);
+  std::optional<GatewayRestart> restart_gateway(const std::string& step);
   void cut_link(const Step& st);
   void degrade_link(const Step& st);
   void land_aircraft(const Step& st);
@@ -85,6 +88,7 @@ class Runner {
   std::vector<std::string> failures_;
   std::vector<std::unique_ptr<Child>> children_;
   std::optional<LinkRelay> relay_;
+  std::filesystem::path gateway_config_;  // the one made for this run (the aircraft's or the relay's port)
   std::optional<bus::Writer<msg::EngagementCommand>> engage_writer_;
   FaultBounds bounds_;
   Observed obs_;

@@ -3,9 +3,14 @@
 namespace vdt::scenario {
 
 namespace {
-constexpr StepKind kAllKinds[] = {StepKind::Takeoff,    StepKind::Velocity,    StepKind::Hold,
-                                  StepKind::Land,       StepKind::Engage,      StepKind::AircraftLand,
-                                  StepKind::KillTwin,   StepKind::LinkOutage,  StepKind::LinkDegrade};
+constexpr StepKind kAllKinds[] = {StepKind::Takeoff,     StepKind::Velocity,   StepKind::Hold,
+                                  StepKind::Land,        StepKind::Engage,     StepKind::AircraftLand,
+                                  StepKind::KillTwin,    StepKind::KillGateway, StepKind::LinkOutage,
+                                  StepKind::LinkDegrade};
+
+bool is_fault(StepKind k) {
+  return k == StepKind::KillTwin || k == StepKind::KillGateway || k == StepKind::LinkOutage || k == StepKind::LinkDegrade;
+}
 }  // namespace
 
 std::string_view name(StepKind k) {
@@ -17,6 +22,7 @@ std::string_view name(StepKind k) {
     case StepKind::Engage: return "engage";
     case StepKind::AircraftLand: return "aircraft_land";
     case StepKind::KillTwin: return "kill_twin";
+    case StepKind::KillGateway: return "kill_gateway";
     case StepKind::LinkOutage: return "link_outage";
     case StepKind::LinkDegrade: return "link_degrade";
   }
@@ -47,11 +53,10 @@ ScenarioConfig read_scenario(const config::Node& root) {
   for (const auto& e : s.child("steps").elements()) {
     Step st;
     const auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land", "engage", "aircraft_land",
-                                            "kill_twin", "link_outage", "link_degrade"});
+                                            "kill_twin", "kill_gateway", "link_outage", "link_degrade"});
     for (StepKind k : kAllKinds)
       if (name(k) == kind) st.kind = k;
-    if ((st.kind == StepKind::LinkOutage || st.kind == StepKind::KillTwin || st.kind == StepKind::LinkDegrade) &&
-        !c.link_relay)
+    if (is_fault(st.kind) && !c.link_relay)
       e.child("kind").fail(kind + " is judged at the aircraft's side of the link: set link: {relay: true}");
     st.name = e.get<std::string>("name", kind);
     st.duration_s = e.get_in("duration_s", 0.1, 3600);
@@ -59,7 +64,9 @@ ScenarioConfig read_scenario(const config::Node& root) {
     if (st.kind == StepKind::LinkDegrade) {
       st.loss_ratio = e.get_in("loss_ratio", 0.0, 0.95, 0.0);
       st.delay_s = e.get_in("delay_s", 0.0, 2.0, 0.0);
+      st.jitter_s = e.get_in("jitter_s", 0.0, 2.0, 0.0);
     }
+    if (st.kind == StepKind::KillGateway) st.restart = e.get<bool>("restart", false);
     if (st.kind == StepKind::Velocity) {
       auto v = e.get<std::vector<double>>("velocity_ned_mps");
       if (v.size() != 3) e.child("velocity_ned_mps").fail("expected [north, east, down]");

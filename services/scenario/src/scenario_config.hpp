@@ -10,9 +10,11 @@
 
 namespace vdt::scenario {
 
-// Operator steps (Takeoff .. Land) go to the twin; Engage and AircraftLand go to the gateway; KillTwin and
-// LinkOutage are the faults a test team injects (docs/SCENARIO.md, "Faults").
-enum class StepKind { Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, LinkOutage, LinkDegrade };
+// Operator steps (Takeoff .. Land) go to the twin; Engage and AircraftLand go to the gateway; KillTwin,
+// KillGateway, LinkOutage and LinkDegrade are the faults a test team injects (docs/SCENARIO.md, "Faults").
+enum class StepKind {
+  Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, KillGateway, LinkOutage, LinkDegrade
+};
 
 struct Step {
   std::string name;
@@ -21,6 +23,8 @@ struct Step {
   double altitude_m = 0;                   // Takeoff: height above the take-off point
   double loss_ratio = 0;                   // LinkDegrade: share of datagrams lost, each way
   double delay_s = 0;                      // LinkDegrade: added to every datagram, each way
+  double jitter_s = 0;                     // LinkDegrade: plus 0..jitter_s per datagram (reorders them)
+  bool restart = false;                    // KillGateway: start a new gateway after duration_s
   double duration_s = 0;  // how long the step lasts (Takeoff, Land, Engage, AircraftLand: the longest it may take)
 };
 
@@ -35,7 +39,7 @@ struct ScenarioConfig {
   double stop_timeout_s = 10;
   double command_resend_s = 1.0;  // a velocity command is repeated this often (an operator's stick)
   double fault_margin_s = 0.5;    // a fault's Hold must come within COM_OF_LOSS_T plus this
-  bool link_relay = false;        // route the gateway's link through the scenario's relay (LinkOutage needs it)
+  bool link_relay = false;        // route the gateway's link through the scenario's relay (every fault needs it)
   std::vector<Step> steps;
 };
 

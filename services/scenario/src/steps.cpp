@@ -97,26 +97,76 @@ void Runner::run_operator_step(bus::Writer<msg::OperatorCommand>& commands, cons
   }
 }
 
-void Runner::kill_twin(const Step& st) {
-  Child* fd = child("flight-dynamics");
-  if (!fd || !fd->running()) {
-    failures_.push_back("step " + st.name + ": flight-dynamics is not running");
-    return;
+// SIGKILL to a part, as a crash would; the time of the kill, or nullopt (a failure) if it was not running.
+std::optional<int64_t> Runner::kill_part(const std::string& name, const Step& st) {
+  Child* part = child(name);
+  if (!part || !part->running()) {
+    failures_.push_back("step " + st.name + ": " + name + " is not running");
+    return std::nullopt;
   }
   const int64_t killed = wall_clock_ns();
-  fd->kill_as_fault();
-  say("killed flight-dynamics (pid " + std::to_string(fd->pid()) + ") with SIGKILL; watching for " +
-      std::to_string(st.duration_s) + " s");
-  if (!pause(st.duration_s, st.name)) return;
+  part->kill_as_fault();
+  say("killed " + name + " (pid " + std::to_string(part->pid()) + ") with SIGKILL; " +
+      (st.restart ? "restarting it after " : "watching for ") + std::to_string(st.duration_s) + " s");
+  return killed;
+}
+
+void Runner::kill_twin(const Step& st) {
+  const auto killed = kill_part("flight-dynamics", st);
+  if (!killed || !pause(st.duration_s, st.name)) return;
   int64_t last_twin;
   {
     std::lock_guard lock(obs_.mutex);
     last_twin = obs_.twin.stamp_ns();  // nothing newer can come: the twin is dead
   }
-  auto j = assess_twin_kill(relay_->log(), killed, last_twin, bounds_, failures_);
+  auto j = assess_twin_kill(relay_->log(), *killed, last_twin, bounds_, failures_);
   j["step"] = st.name;
   say("fault " + st.name + ": " + j.dump());
   faults_.push_back(j);
+}
+
+// SIGKILL to the gateway, as a crash or a power cut of the machine next to the radio would: nobody tells the
+// aircraft anything, so it must fall back on its own. With `restart`, a new gateway is started after
+// duration_s; it has to find the aircraft and then wait, disengaged, for the operator's ENGAGE.
+void Runner::kill_gateway(const Step& st) {
+  const auto killed = kill_part("d2p-gateway", st);
+  if (!killed) return;
+  {
+    // Its last LinkStatus is all there will be: the engaged window ends here, and the next gateway starts afresh.
+    std::lock_guard lock(obs_.mutex);
+    if (obs_.engaged_since_ns) metrics_.add_window(*obs_.engaged_since_ns, *killed);
+    obs_.engaged_since_ns.reset();
+    obs_.have_link = false;
+  }
+  if (!pause(st.duration_s, st.name)) return;
+  std::optional<GatewayRestart> restart;
+  if (st.restart && !(restart = restart_gateway(st.name))) return;
+  auto j = assess_gateway_kill(relay_->log(), *killed, wall_clock_ns(), restart, bounds_, failures_);
+  j["step"] = st.name;
+  say("fault " + st.name + ": " + j.dump());
+  faults_.push_back(j);
+}
+
+// A new d2p-gateway with the run's config: RUNNING, the aircraft heard, and then a while to show that it
+// leaves the aircraft alone until an ENGAGE.
+std::optional<GatewayRestart> Runner::restart_gateway(const std::string& step) {
+  GatewayRestart r;
+  r.started_ns = wall_clock_ns();
+  auto& gw = start("d2p-gateway", {"--config", gateway_config_.string()});
+  const std::vector<std::pair<std::string, pid_t>> service{{"d2p-gateway", gw.pid()}};
+  const bool up = wait_until(
+      [&] {
+        const bool running = healthy(service);
+        if (running && !r.running_ns) r.running_ns = wall_clock_ns();
+        std::lock_guard lock(obs_.mutex);
+        if (running && obs_.have_link && obs_.link.link_up() && !r.link_up_ns) r.link_up_ns = wall_clock_ns();
+        return r.link_up_ns.has_value();
+      },
+      cfg_.health_timeout_s, "the restarted d2p-gateway to report RUNNING and hear the aircraft (step " + step + ")");
+  if (!up) return std::nullopt;
+  say("d2p-gateway restarted (pid " + std::to_string(gw.pid()) + "); it must wait for ENGAGE");
+  if (!pause(bounds_.heartbeat_period_s + bounds_.margin_s + 1.0, step)) return std::nullopt;
+  return r;
 }
 
 void Runner::cut_link(const Step& st) {
@@ -146,9 +196,10 @@ void Runner::cut_link(const Step& st) {
 void Runner::degrade_link(const Step& st) {
   const RelayLog before = relay_->log();
   const int64_t begin = wall_clock_ns();
-  relay_->impair({st.loss_ratio, st.delay_s});
+  relay_->impair({st.loss_ratio, st.delay_s, st.jitter_s});
   say("link degraded for " + std::to_string(st.duration_s) + " s: " + std::to_string(st.loss_ratio * 100.0) +
-      " % lost, " + std::to_string(st.delay_s * 1000.0) + " ms added, each way");
+      " % lost, " + std::to_string(st.delay_s * 1000.0) + " ms + 0.." + std::to_string(st.jitter_s * 1000.0) +
+      " ms added, each way");
   const bool ok = pause(st.duration_s, st.name);
   msg::LinkStatus at_end;
   {
@@ -168,6 +219,7 @@ void Runner::degrade_link(const Step& st) {
   j["step"] = st.name;
   j["loss_ratio"] = st.loss_ratio;
   j["delay_s"] = st.delay_s;
+  j["jitter_s"] = st.jitter_s;
   j["gateway_round_trip_time_s"] = at_end.round_trip_time_s();
   j["gateway_telemetry_loss_ratio_since_start"] = at_end.telemetry_loss_ratio();
   say("fault " + st.name + ": " + j.dump());
@@ -202,6 +254,10 @@ void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
         if (engage_aircraft(st.duration_s)) say("engaged again");
         break;
       case StepKind::AircraftLand: land_aircraft(st); break;
+      case StepKind::KillGateway:
+        faulted = true;
+        kill_gateway(st);
+        break;
       case StepKind::KillTwin:
         faulted = true;
         kill_twin(st);

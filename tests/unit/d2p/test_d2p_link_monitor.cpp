@@ -38,6 +38,25 @@ TEST(D2pLinkMonitor, LossFromSequenceGaps) {
   EXPECT_EQ(m.telemetry_lost(), 4u);
 }
 
+// A radio that reorders (the scenario's jittered relay does) must not look lossy: a late frame fills its hole.
+TEST(D2pLinkMonitor, ReorderedFramesAreNotLost) {
+  d2p::LinkMonitor m;
+  for (int s : {1, 2, 4, 3, 5, 7, 6, 8}) m.telemetry_frame(1, 1, static_cast<std::uint8_t>(s), t0);
+  EXPECT_EQ(m.telemetry_lost(), 0u);
+  EXPECT_EQ(m.telemetry_received(), 8u);
+  m.telemetry_frame(1, 1, 6, t0);  // a duplicate of a late one
+  EXPECT_EQ(m.telemetry_received(), 8u);
+  EXPECT_EQ(m.telemetry_lost(), 0u);
+  m.telemetry_frame(1, 1, 11, t0);  // 9 and 10 are missing; 10 comes late, 9 never
+  m.telemetry_frame(1, 1, 10, t0);
+  m.telemetry_frame(1, 1, 12, t0);
+  EXPECT_EQ(m.telemetry_lost(), 1u);
+  EXPECT_DOUBLE_EQ(m.telemetry_loss_ratio(), 1.0 / 12.0);
+  // Across the wrap: 255 arrives after 0.
+  for (int s : {253, 254, 0, 255, 1}) m.telemetry_frame(2, 1, static_cast<std::uint8_t>(s), t0);
+  EXPECT_EQ(m.telemetry_lost(), 1u);
+}
+
 TEST(D2pLinkMonitor, RoundTripTimeFromTimesync) {
   d2p::LinkMonitor m;
   EXPECT_FALSE(m.round_trip_time_s());

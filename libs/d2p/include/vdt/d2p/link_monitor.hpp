@@ -25,7 +25,8 @@ class LinkMonitor {
 
   // A telemetry frame from the aircraft, with its MAVLink sequence number (per sysid/compid stream).
   void telemetry_frame(std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, SteadyClock::time_point t);
-  // Frames missing from the sequences / frames expected, 0..1 (0 before the second frame of a stream).
+  // Frames missing from the sequences / frames expected, 0..1 (0 before the second frame of a stream). A frame
+  // that comes late (reordered, up to 64 behind) is not lost; a duplicate is neither lost nor received twice.
   [[nodiscard]] double telemetry_loss_ratio() const noexcept;
   [[nodiscard]] std::uint64_t telemetry_received() const noexcept { return received_; }
   [[nodiscard]] std::uint64_t telemetry_lost() const noexcept { return lost_; }
@@ -50,7 +51,13 @@ class LinkMonitor {
  private:
   std::chrono::nanoseconds telemetry_timeout_;
   std::deque<SteadyClock::time_point> sends_;
-  std::map<std::uint16_t, std::uint8_t> last_seq_;  // key sysid << 8 | compid
+  // Per stream (key sysid << 8 | compid): the newest sequence number and which of the 64 before it arrived, so
+  // a late frame fills the hole it left instead of opening a new one, and a duplicate is not counted twice.
+  struct SequenceWindow {
+    std::uint8_t newest = 0;
+    std::uint64_t seen = 1;  // bit i: frame newest - i arrived
+  };
+  std::map<std::uint16_t, SequenceWindow> sequences_;
   std::uint64_t received_ = 0;
   std::uint64_t lost_ = 0;
   std::optional<SteadyClock::time_point> last_telemetry_;

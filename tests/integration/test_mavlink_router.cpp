@@ -264,7 +264,9 @@ TEST(MavlinkRouterProcess, RoutesBetweenRealPeers) {
   EXPECT_EQ(g.value("rx_discarded_bytes", -1), static_cast<int>(garbage)) << log;
   EXPECT_GE(g.value("parse_errors", -1), 1) << log;
   EXPECT_GE(g.value("truncated", -1), 1) << log;  // the final start byte, cut off by the datagram's end
-  EXPECT_EQ(g.value("rx_foreign", -1), 1) << log;
+  // The intruder at least: this host's DDS discovery (maxInitialPeersRange 64 ports per domain) can reach an
+  // ephemeral port like the gcs endpoint's, and such strays are foreign too (and cannot take the lock).
+  EXPECT_GE(g.value("rx_foreign", -1), 1) << log;
   EXPECT_EQ(g.value("peer_locks", -1), 1) << log;
   EXPECT_EQ(g.value("peer", ""), mr::to_string(gcs.address())) << log;
   EXPECT_EQ(g.value("tx_frames", -1), 4) << log;  // two heartbeats, the ack, marker 2

@@ -65,6 +65,15 @@ Embedded find_embedded_checked_frame(const std::uint8_t* p, std::size_t total, s
 
 }  // namespace
 
+bool holds_checked_frame(std::span<const std::uint8_t> datagram) {
+  ParserConfig strict;
+  strict.deliver_unknown = false;
+  StreamParser parser(strict);
+  bool checked = false;
+  parser.feed_datagram(datagram, [&](const Frame& f) { checked = checked || f.crc_checked; });
+  return checked;
+}
+
 StreamParser::StreamParser(ParserConfig config, std::optional<SignatureVerifier> verifier)
     : config_(config), verifier_(std::move(verifier)) {}
 

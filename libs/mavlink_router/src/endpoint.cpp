@@ -36,11 +36,12 @@ std::optional<Ipv4Address> Endpoint::peer() const noexcept {
   return lock_.peer();
 }
 
-bool Endpoint::admit(const Ipv4Address& from, Clock::time_point now, RxOutcome& out) noexcept {
+bool Endpoint::admit(const Ipv4Address& from, std::span<const std::uint8_t> datagram, Clock::time_point now,
+                     RxOutcome& out) {
   if (config_.mode == EndpointMode::client) {
     return from == config_.address;
   }
-  switch (lock_.admit(from, now)) {
+  switch (lock_.admit(from, now, [&] { return mavlink::holds_checked_frame(datagram); })) {
     case PeerLock::Admit::peer:
       return true;
     case PeerLock::Admit::locked:

@@ -92,8 +92,14 @@ void LinkRelay::loop(std::stop_token stop) {
     for (;;) {
       const auto r = to_gateway_.receive(buf);
       if (r.status != mr::IoStatus::done) break;
-      if (gateway_ != r.from) new_gateway(r.from);  // its client socket: a restarted gateway has a new one
-      from_gateway({buf.data(), r.size}, wall_clock_ns());
+      const std::span<const uint8_t> datagram(buf.data(), r.size);
+      if (gateway_ != r.from) {
+        // Its client socket: a restarted gateway has a new one. A sender that does not speak MAVLink (DDS
+        // discovery reaching this ephemeral port) is not the gateway and is not passed on.
+        if (!mav::holds_checked_frame(datagram)) continue;
+        new_gateway(r.from);
+      }
+      from_gateway(datagram, wall_clock_ns());
     }
     for (;;) {
       const auto r = to_aircraft_.receive(buf);

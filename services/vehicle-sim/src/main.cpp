@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
       for (;;) {  // drain every datagram waiting
         const mr::ReceiveResult r = socket.receive(buffer);
         if (r.status != mr::IoStatus::done) break;
-        const auto admit = peer.admit(r.from, Clock::now());
+        const std::span<const std::uint8_t> datagram(buffer.data(), r.size);
+        const auto admit = peer.admit(r.from, Clock::now(), [&] { return vdt::mavlink::holds_checked_frame(datagram); });
         if (admit == mr::PeerLock::Admit::refused) {
           ++refused;
           continue;
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
         if (admit == mr::PeerLock::Admit::locked) {
           log.info("link.peer", {{"peer", mr::to_string(r.from)}, {"replaced", peer.replaced()}});
         }
-        loop.receive(std::span<const std::uint8_t>(buffer.data(), r.size));
+        loop.receive(datagram);
       }
       loop.step();
       for (const auto& f : loop.take_outgoing()) {

@@ -102,22 +102,45 @@ TEST(MavlinkRouterSocket, BindConflictNamesTheAddress) {
 
 TEST(MavlinkRouterPeerLock, LocksOntoTheFirstSenderAndRelocksOnlyAfterTimeout) {
   PeerLock lock(std::chrono::seconds(5));
+  const auto mavlink = [] { return true; };
   const PeerLock::Clock::time_point t0{};
   const auto first = loopback(1000);
   const auto other = loopback(2000);
   EXPECT_FALSE(lock.peer().has_value());
-  EXPECT_EQ(lock.admit(first, t0), PeerLock::Admit::locked);
+  EXPECT_EQ(lock.admit(first, t0, mavlink), PeerLock::Admit::locked);
   EXPECT_FALSE(lock.replaced());
-  EXPECT_EQ(lock.admit(other, t0 + 1s), PeerLock::Admit::refused);
-  EXPECT_EQ(lock.admit(first, t0 + 4s), PeerLock::Admit::peer);  // refreshes the lock
-  EXPECT_EQ(lock.admit(other, t0 + 8s), PeerLock::Admit::refused);
+  EXPECT_EQ(lock.admit(other, t0 + 1s, mavlink), PeerLock::Admit::refused);
+  EXPECT_EQ(lock.admit(first, t0 + 4s, mavlink), PeerLock::Admit::peer);  // refreshes the lock
+  EXPECT_EQ(lock.admit(other, t0 + 8s, mavlink), PeerLock::Admit::refused);
   EXPECT_EQ(*lock.peer(), first);  // replies still go to the quiet peer
-  EXPECT_EQ(lock.admit(other, t0 + 9s), PeerLock::Admit::locked);
+  EXPECT_EQ(lock.admit(other, t0 + 9s, mavlink), PeerLock::Admit::locked);
   EXPECT_TRUE(lock.replaced());
   EXPECT_EQ(*lock.peer(), other);
-  EXPECT_EQ(lock.admit(first, t0 + 10s), PeerLock::Admit::refused);
-  EXPECT_EQ(lock.admit(other, t0 + 20s), PeerLock::Admit::peer);  // the same peer after a pause keeps it
+  EXPECT_EQ(lock.admit(first, t0 + 10s, mavlink), PeerLock::Admit::refused);
+  EXPECT_EQ(lock.admit(other, t0 + 20s, mavlink), PeerLock::Admit::peer);  // the same peer after a pause keeps it
   EXPECT_EQ(lock.locks(), 2U);
+}
+
+// A stray datagram (DDS discovery reaching an ephemeral port, say) must not take a free or expired lock.
+TEST(MavlinkRouterPeerLock, OnlyASenderThatSpeaksMavlinkTakesTheLock) {
+  PeerLock lock(std::chrono::seconds(5));
+  const PeerLock::Clock::time_point t0{};
+  const auto first = loopback(1000), stray = loopback(2000);
+  const std::vector<std::uint8_t> rtps{'R', 'T', 'P', 'S', 2, 3, 1, 15, 0xFD, 9, 0, 0};
+  const auto heartbeat = mavlink::Sender(255, 190).encode(mavlink::Heartbeat{});
+  const auto judge = [](std::span<const std::uint8_t> d) { return [d] { return mavlink::holds_checked_frame(d); }; };
+  EXPECT_EQ(lock.admit(stray, t0, judge(rtps)), PeerLock::Admit::refused);
+  EXPECT_FALSE(lock.peer().has_value());
+  EXPECT_EQ(lock.admit(first, t0 + 1s, judge(heartbeat.bytes())), PeerLock::Admit::locked);
+  EXPECT_EQ(lock.admit(stray, t0 + 10s, judge(rtps)), PeerLock::Admit::refused) << "not even after a timeout";
+  EXPECT_EQ(*lock.peer(), first);
+  // The peer's own datagrams are not judged: it is the peer.
+  EXPECT_EQ(lock.admit(first, t0 + 11s, judge(rtps)), PeerLock::Admit::peer);
+  // A frame with a broken CRC does not count either.
+  auto broken = std::vector<std::uint8_t>(heartbeat.bytes().begin(), heartbeat.bytes().end());
+  broken.back() ^= 0xFF;
+  EXPECT_FALSE(mavlink::holds_checked_frame(broken));
+  EXPECT_TRUE(mavlink::holds_checked_frame(heartbeat.bytes()));
 }
 
 // gcs: server on a free port; v1, v2: client endpoints to two fake vehicles.
@@ -233,6 +256,16 @@ TEST(MavlinkRouterUdp, GarbageIsCountedAndTheStreamSurvives) {
 TEST(MavlinkRouterUdp, UnknownIdsAreForwardedByteForByte) {
   Rig rig;
   const Frame u = unknown_id_frame(255, 190, 60001);
+  // Alone, it cannot lock the server endpoint: its CRC cannot be checked, so it proves nothing about the sender.
+  rig.gcs.send(u, rig.server);
+  pump(*rig.router);
+  EXPECT_EQ(rig.ep("gcs").stats().rx_foreign, 1U);
+  EXPECT_TRUE(rig.v1.next().empty());
+  // After the GCS's HEARTBEAT it is the peer's, and forwarded as it is.
+  rig.gcs.send(heartbeat(255, 190), rig.server);
+  pump(*rig.router);
+  rig.v1.next();
+  rig.v2.next();
   rig.gcs.send(u, rig.server);
   pump(*rig.router);
   for (Peer* p : {&rig.v1, &rig.v2}) {

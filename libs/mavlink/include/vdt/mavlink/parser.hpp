@@ -61,6 +61,10 @@ struct ParserConfig {
   bool reject_zero_source = true;
 };
 
+// True when the datagram carries at least one whole frame of a known message whose CRC checks: enough to
+// believe that its sender speaks MAVLink (a peer lock asks this before it trusts a new sender).
+[[nodiscard]] bool holds_checked_frame(std::span<const std::uint8_t> datagram);
+
 class StreamParser {
  public:
   explicit StreamParser(ParserConfig config = {}, std::optional<SignatureVerifier> verifier = std::nullopt);

@@ -50,7 +50,7 @@ class Endpoint {
       return {r.size > 0, false};
     }
     RxOutcome out{true, false};
-    if (!admit(r.from, now, out)) {
+    if (!admit(r.from, buffer.first(r.size), now, out)) {
       ++stats_.rx_foreign;
       return out;
     }
@@ -82,7 +82,7 @@ class Endpoint {
   [[nodiscard]] const mavlink::ParserStats& parser_stats() const noexcept { return parser_.stats(); }
 
  private:
-  bool admit(const Ipv4Address& from, Clock::time_point now, RxOutcome& out) noexcept;
+  bool admit(const Ipv4Address& from, std::span<const std::uint8_t> datagram, Clock::time_point now, RxOutcome& out);
 
   EndpointConfig config_;
   UdpSocket socket_;

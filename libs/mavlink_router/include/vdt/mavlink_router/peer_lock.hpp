@@ -4,7 +4,9 @@
 // goes there. Datagrams from anyone else are refused while the peer is alive, so a second program on the
 // port cannot take over a vehicle link by sending once. A peer silent for `timeout` is considered gone: the
 // next sender (the same one after a restart, or a new one) takes the lock. Until then replies still go to
-// the old peer, which may only be quiet.
+// the old peer, which may only be quiet. Only a sender that speaks MAVLink can take the lock: on a host that
+// also runs DDS, discovery datagrams reach ephemeral UDP ports (Fast DDS probes maxInitialPeersRange ports per
+// domain), and such a stray datagram must not capture a vehicle link.
 
 #include <chrono>
 #include <cstdint>
@@ -25,12 +27,15 @@ class PeerLock {
 
   explicit PeerLock(std::chrono::nanoseconds timeout) noexcept : timeout_(timeout) {}
 
-  Admit admit(const Ipv4Address& from, Clock::time_point now) noexcept {
+  // `speaks_mavlink()` (bool) is asked only when `from` would take the lock, so the check costs nothing on
+  // the peer's own traffic (mavlink::holds_checked_frame on the datagram, normally).
+  template <class SpeaksMavlink>
+  Admit admit(const Ipv4Address& from, Clock::time_point now, SpeaksMavlink&& speaks_mavlink) {
     if (peer_ && *peer_ == from) {
       last_heard_ = now;
       return Admit::peer;
     }
-    if (peer_ && now - last_heard_ < timeout_) {
+    if ((peer_ && now - last_heard_ < timeout_) || !speaks_mavlink()) {
       return Admit::refused;
     }
     replaced_ = peer_.has_value();

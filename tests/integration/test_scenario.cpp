@@ -122,6 +122,11 @@ TEST_F(ScenarioTest, SquareFlightEndToEnd) {
   EXPECT_LT(m["sync_position_error_m"]["rms"].get<double>(), 2.0) << m.dump(2);
   EXPECT_LT(m["sync_position_error_m"]["max"].get<double>(), 4.5) << m.dump(2);
   EXPECT_LT(m["sync_velocity_error_mps"]["rms"].get<double>(), 1.5) << m.dump(2);
+  // The aircraft follows behind, not ahead and not by seconds: its velocity loop's lag plus the stream's, and
+  // lined up by that lag the velocities agree better than at zero.
+  EXPECT_GT(m["aircraft_response_lag_s"].get<double>(), 0.0) << m.dump(2);
+  EXPECT_LT(m["aircraft_response_lag_s"].get<double>(), 1.0) << m.dump(2);
+  EXPECT_LT(m["sync_velocity_error_at_lag_mps"].get<double>(), m["sync_velocity_error_mps"]["rms"].get<double>());
   // The report: vdt report's plots beside the summary.
   EXPECT_TRUE(fs::exists(run_dir / "report" / "velocity_north.png"));
   EXPECT_TRUE(fs::exists(run_dir / "report" / "heading.png"));

@@ -48,6 +48,29 @@ double norm3(const double* a, const double* b, double t, const double* c) {
 double or_null(double x) { return std::isfinite(x) ? x : -1.0; }
 }  // namespace
 
+// Each engaged physical sample against the twin `lag_ns` earlier (linearly interpolated), skipping gaps in the
+// twin longer than 0.2 s.
+Metrics::SyncError Metrics::sync_error(const std::vector<StateSample>& twin, int64_t lag_ns) const {
+  SyncError e;
+  for (const auto& ph : physical_) {
+    if (!in_window(ph.stamp_ns)) continue;
+    const int64_t at = ph.stamp_ns - lag_ns;
+    auto it = std::lower_bound(twin.begin(), twin.end(), at, [](const StateSample& s, int64_t t) { return s.stamp_ns < t; });
+    if (it == twin.begin() || it == twin.end()) continue;
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    if (b.stamp_ns - a.stamp_ns > 200'000'000) continue;  // a gap in the twin: nothing to align with
+    const double t = static_cast<double>(at - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
+    const double ep = norm3(a.p, b.p, t, ph.p), ev = norm3(a.v, b.v, t, ph.v);
+    e.sum_p2 += ep * ep;
+    e.sum_v2 += ev * ev;
+    e.max_p = std::max(e.max_p, ep);
+    e.max_v = std::max(e.max_v, ev);
+    ++e.samples;
+  }
+  return e;
+}
+
 nlohmann::json Metrics::summary() const {
   std::lock_guard lock(mutex_);
   nlohmann::json j;
@@ -84,28 +107,24 @@ nlohmann::json Metrics::summary() const {
   // Synchronization: each physical sample against the twin interpolated to its stamp.
   auto twin = twin_;
   std::sort(twin.begin(), twin.end(), [](auto& a, auto& b) { return a.stamp_ns < b.stamp_ns; });
-  double sp = 0, sv = 0, mp = 0, mv = 0;
-  size_t n = 0;
-  for (const auto& ph : physical_) {
-    if (!in_window(ph.stamp_ns)) continue;
-    auto it = std::lower_bound(twin.begin(), twin.end(), ph.stamp_ns,
-                               [](const StateSample& s, int64_t t) { return s.stamp_ns < t; });
-    if (it == twin.begin() || it == twin.end()) continue;
-    const auto& a = *(it - 1);
-    const auto& b = *it;
-    if (b.stamp_ns - a.stamp_ns > 200'000'000) continue;  // a gap in the twin: nothing to align with
-    const double t = static_cast<double>(ph.stamp_ns - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
-    const double ep = norm3(a.p, b.p, t, ph.p), ev = norm3(a.v, b.v, t, ph.v);
-    sp += ep * ep;
-    sv += ev * ev;
-    mp = std::max(mp, ep);
-    mv = std::max(mv, ev);
-    ++n;
+  const SyncError now = sync_error(twin, 0);
+  j["sync_samples"] = now.samples;
+  j["sync_position_error_m"] = {{"rms", now.rms_or_null(now.sum_p2)}, {"max", now.samples ? now.max_p : -1.0}};
+  j["sync_velocity_error_mps"] = {{"rms", now.rms_or_null(now.sum_v2)}, {"max", now.samples ? now.max_v : -1.0}};
+  // How far behind the aircraft flies: the lag that best lines its velocity up with the twin's (PX4's
+  // velocity loop and the 30 Hz stream both add to it). Searched over 0..1.5 s in 10 ms steps.
+  double best_lag_s = -1.0, best_rms = std::numeric_limits<double>::infinity();
+  for (int lag_ms = 0; lag_ms <= 1500 && now.samples > 0; lag_ms += 10) {
+    const SyncError e = sync_error(twin, int64_t{lag_ms} * 1'000'000);
+    if (e.samples * 2 < now.samples) break;  // too few overlap to judge
+    const double rms = std::sqrt(e.sum_v2 / static_cast<double>(e.samples));
+    if (rms < best_rms) {
+      best_rms = rms;
+      best_lag_s = lag_ms * 1e-3;
+    }
   }
-  j["sync_samples"] = n;
-  j["sync_position_error_m"] = {{"rms", n ? std::sqrt(sp / static_cast<double>(n)) : -1.0}, {"max", n ? mp : -1.0}};
-  j["sync_velocity_error_mps"] = {{"rms", n ? std::sqrt(sv / static_cast<double>(n)) : -1.0},
-                                  {"max", n ? mv : -1.0}};
+  j["aircraft_response_lag_s"] = best_lag_s;
+  j["sync_velocity_error_at_lag_mps"] = std::isfinite(best_rms) ? best_rms : -1.0;
   j["twin_states"] = twin_.size();
   j["physical_states"] = physical_.size();
   return j;

@@ -3,6 +3,7 @@
 // the main thread reads the summary.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <mutex>
 #include <utility>
@@ -32,7 +33,7 @@ class Metrics {
 
   // Over the engaged windows: setpoint rate (mean and the lowest/highest whole second), latency percentiles
   // twin stamp -> setpoint, and RMS / maximum |twin - aircraft| of position and velocity with the twin
-  // linearly interpolated to each physical stamp.
+  // linearly interpolated to each physical stamp; and the aircraft's response lag behind the twin.
   nlohmann::json summary() const;
 
  private:
@@ -41,6 +42,12 @@ class Metrics {
   std::vector<SetpointSample> setpoints_;
   std::vector<std::pair<int64_t, int64_t>> windows_;
   bool in_window(int64_t t) const;
+  struct SyncError {
+    double sum_p2 = 0, sum_v2 = 0, max_p = 0, max_v = 0;
+    size_t samples = 0;
+    double rms_or_null(double sum) const { return samples ? std::sqrt(sum / static_cast<double>(samples)) : -1.0; }
+  };
+  SyncError sync_error(const std::vector<StateSample>& twin_by_stamp, int64_t lag_ns) const;
 };
 
 double percentile(std::vector<double> values, double q);  // q in [0, 1]; NaN when empty

@@ -52,6 +52,8 @@ void Runner::write_report(const nlohmann::json& measured) {
      << m["sync_position_error_m"]["max"] << " m |\n"
      << "| velocity sync error RMS / max | " << m["sync_velocity_error_mps"]["rms"] << " / "
      << m["sync_velocity_error_mps"]["max"] << " m/s |\n"
+     << "| aircraft response lag behind the twin (best velocity alignment) | " << m["aircraft_response_lag_s"]
+     << " s, velocity error RMS there " << m["sync_velocity_error_at_lag_mps"] << " m/s |\n"
      << "| aligned samples | " << m["sync_samples"] << " |\n\n";
   for (const auto& f : faults_) {
     md << "## Fault `" << f["step"].get<std::string>() << "` (" << f["fault"].get<std::string>() << ")\n\n"

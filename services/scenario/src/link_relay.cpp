@@ -21,6 +21,20 @@ LinkRelay::LinkRelay(uint16_t aircraft_port)
       aircraft_(mr::loopback(aircraft_port)),
       thread_([this](std::stop_token s) { loop(s); }) {}
 
+void LinkRelay::cut() {
+  std::lock_guard lock(mutex_);
+  cut_ = true;
+  for (const auto& [due, d] : delayed_) {
+    if (d.via == &to_aircraft_) {
+      ++log_.dropped_up;
+      if (d.setpoint_ms) log_.setpoints_lost.push_back(wall_clock_ns());
+    } else {
+      ++log_.dropped_down;
+    }
+  }
+  delayed_.clear();
+}
+
 void LinkRelay::impair(const LinkImpairment& i) {
   std::lock_guard lock(mutex_);
   impairment_ = i;

@@ -67,7 +67,7 @@ class LinkRelay {
   explicit LinkRelay(uint16_t aircraft_port);
   uint16_t gateway_port() const { return to_gateway_.local_address().port; }
 
-  void cut() { cut_ = true; }
+  void cut();  // also what is still in flight (delayed by an impairment) is lost
   void restore() { cut_ = false; }
   void impair(const LinkImpairment& i);
   void clear_impairment() { impair({}); }

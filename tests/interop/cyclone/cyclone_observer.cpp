@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "command_from_json.hpp"
@@ -176,15 +177,20 @@ int publish(const ObserverOptions& o, const TypeEntry& type, dds_entity_t partic
     emit(Json{{"event", "timeout"}, {"waiting_for", "SIGUSR1"}});
     return 2;
   }
-  check(dds_write(writer.get(), &command.sample()), "writing the sample");
-  const dds_return_t acked = dds_wait_for_acks(writer.get(), remaining(deadline));
-  if (acked == DDS_RETCODE_TIMEOUT) {
-    emit(Json{{"event", "timeout"}, {"waiting_for", "acknowledgements"}});
-    return 2;
+  // A volatile reader may still drop the very first sample after a match (its writer proxy is set up by the
+  // first HEARTBEAT, and a DATA before it can be acknowledged as irrelevant): more than one copy rides that out.
+  for (uint32_t copy = 0; copy < o.count; ++copy) {
+    if (copy > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    check(dds_write(writer.get(), &command.sample()), "writing the sample");
+    const dds_return_t acked = dds_wait_for_acks(writer.get(), remaining(deadline));
+    if (acked == DDS_RETCODE_TIMEOUT) {
+      emit(Json{{"event", "timeout"}, {"waiting_for", "acknowledgements"}});
+      return 2;
+    }
+    check(acked, "waiting for acknowledgements");
+    emit(Json{{"event", "written"}, {"topic", o.topic}, {"data", type.to_json(&command.sample())}});
   }
-  check(acked, "waiting for acknowledgements");
-  emit(Json{{"event", "written"}, {"topic", o.topic}, {"data", type.to_json(&command.sample())}});
-  emit(Json{{"event", "done"}, {"samples", 1}});
+  emit(Json{{"event", "done"}, {"samples", o.count}});
   return 0;
 }
 

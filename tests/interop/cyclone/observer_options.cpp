@@ -25,7 +25,7 @@ std::string usage() {
   return "usage: cyclone_observer --topic NAME --type TYPE [--domain N] [--durability "
          "volatile|transient_local]\n"
          "                        [--depth N] [--count N] [--timeout S] [--publish JSON [--wait-signal]]\n"
-         "Observes (or, with --publish, writes one sample on) a topic of the AAM-VDT bus through Cyclone "
+         "Observes (or, with --publish, writes --count copies of one sample on) a topic of the AAM-VDT bus through Cyclone "
          "DDS.\n"
          "Prints one JSON line per event: ready, subscription_matched / publication_matched, sample, "
          "written, done.\n"
@@ -75,6 +75,7 @@ ObserverOptions parse_options(const std::vector<std::string>& args) {
   if (o.topic.empty()) throw ObserverError("--topic is required\n" + usage());
   if (o.type.empty()) throw ObserverError("--type is required\n" + usage());
   if (o.wait_signal && !o.publish) throw ObserverError("--wait-signal applies only with --publish");
+  if (o.publish && o.count == 0) throw ObserverError("--count 0 with --publish: write at least one copy");
   return o;
 }
 

@@ -15,7 +15,8 @@ struct ObserverOptions {
   std::string type;                          // --type (required), e.g. VehicleState or vdt::msg::VehicleState
   bool transient_local = false;              // --durability volatile|transient_local
   int32_t depth = 1;                         // --depth: KEEP_LAST depth
-  uint32_t count = 1;                        // --count: samples to take before exiting; 0 = until the timeout
+  uint32_t count = 1;                        // --count: samples to take before exiting; 0 = until the timeout.
+                                             // With --publish: copies to write, 100 ms apart
   std::chrono::milliseconds timeout{30000};  // --timeout seconds
   std::optional<std::string> publish;        // --publish JSON: write this one sample instead of observing
   bool wait_signal = false;                  // --wait-signal: after matching, write only once SIGUSR1 arrives

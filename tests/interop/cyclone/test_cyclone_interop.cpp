@@ -193,6 +193,7 @@ TEST_F(CycloneInterop, CycloneObserverReadsEveryCatalogTopicFieldForField) {
 // A Cyclone writer, our reader. The observer runs on its built-in configuration here, so both ways of joining
 // the loopback bus are exercised.
 TEST_F(CycloneInterop, CycloneWriterReachesOurReaderFieldForField) {
+  constexpr size_t kCopies = 3;
   std::mutex mutex;
   std::condition_variable arrived;
   std::vector<msg::OperatorCommand> received;
@@ -209,7 +210,7 @@ TEST_F(CycloneInterop, CycloneWriterReachesOurReaderFieldForField) {
   auto publisher =
       start_observer({"--topic", std::string(bus::topics::operator_command.name), "--type", "OperatorCommand",
                       "--durability", "volatile", "--depth", std::to_string(qos.depth), "--publish",
-                      to_wire_json(sent).dump(), "--wait-signal"},
+                      to_wire_json(sent).dump(), "--wait-signal", "--count", std::to_string(kCopies)},
                      /*built_in_config=*/true);
   ASSERT_TRUE(publisher->wait_for_output("\"event\":\"publication_matched\"", kMatchTimeout))
       << outputs(*publisher);
@@ -226,8 +227,13 @@ TEST_F(CycloneInterop, CycloneWriterReachesOurReaderFieldForField) {
   ASSERT_TRUE(rc.has_value()) << outputs(*publisher);
   ASSERT_EQ(*rc, 0) << outputs(*publisher);
 
-  std::lock_guard lock(mutex);
-  ASSERT_EQ(received.size(), 1u);
+  std::unique_lock lock(mutex);
+  // Acknowledged by our reader's RTPS layer; the listener may run a moment later.
+  arrived.wait_for(lock, std::chrono::seconds(5), [&] { return received.size() >= kCopies; });
+  // Every copy that arrived is the sample, field for field; the first may be lost to the volatile match race.
+  ASSERT_GE(received.size(), kCopies - 1u);
+  ASSERT_LE(received.size(), kCopies);
+  for (const auto& copy : received) EXPECT_EQ(to_wire_json(copy), to_wire_json(received.front()));
   const auto& got = received.front();
   EXPECT_EQ(got.vehicle_id(), sent.vehicle_id());
   EXPECT_EQ(got.kind(), sent.kind());
@@ -241,7 +247,7 @@ TEST_F(CycloneInterop, CycloneWriterReachesOurReaderFieldForField) {
   EXPECT_EQ(ready[0]["config"], "built-in");
   // Cyclone's own reading of what it wrote agrees with ours too.
   const auto written = events(lines, "written");
-  ASSERT_EQ(written.size(), 1u) << outputs(*publisher);
+  ASSERT_EQ(written.size(), kCopies) << outputs(*publisher);
   EXPECT_EQ(written[0]["data"], to_wire_json(sent));
   const auto stats = reader.stats();
   EXPECT_EQ(stats.rejected, 0u);

@@ -1,6 +1,7 @@
 // The radio link of the scenario as a UDP relay between the gateway and the aircraft: it forwards every
-// datagram unchanged, can be cut (both directions lost) to play a link outage or impaired (a share of the
-// datagrams lost at random, the rest delayed) to play a poor radio, and reads the MAVLink going through so
+// datagram of the two unchanged (a stranger's are dropped), can be cut (both directions lost) to play a link
+// outage or impaired (a share of the datagrams lost at random, the rest delayed, with jitter that reorders
+// them) to play a poor radio, and reads the MAVLink going through so
 // the scenario can say what actually reached the aircraft and what the aircraft did — also while cut,
 // because it still hears the aircraft's side (like a ground probe next to the aircraft).
 #pragma once

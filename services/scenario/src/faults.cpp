@@ -39,28 +39,33 @@ void require_within(const char* what, std::optional<int64_t> at, int64_t from, d
   }
 }
 
-// What the aircraft did on its own after `since_ns`: its failsafe STATUSTEXT and the COM_OBL_RC_ACT mode in its
-// HEARTBEAT; and the last setpoint it had got by then, from which PX4 times COM_OF_LOSS_T.
-struct AircraftFallback {
+// What the aircraft did on its own after `since_ns` (the cut, the kill): its failsafe STATUSTEXT within
+// COM_OF_LOSS_T plus the margin and the COM_OBL_RC_ACT mode in its HEARTBEAT within a heartbeat more, each a
+// failure if late or missing. Into `j` as ..._after_<event>_s, with the last setpoint it had got by then: PX4
+// times COM_OF_LOSS_T from that one, which on a lossy link is a few periods older than the event.
+void judge_aircraft_fallback(const RelayLog& log, int64_t since_ns, const std::string& event, const std::string& cause,
+                             const FaultBounds& b, std::vector<std::string>& failures, nlohmann::json& j) {
   std::optional<int64_t> failsafe_at, shown_at, last_setpoint;
-};
-AircraftFallback aircraft_fallback(const RelayLog& log, int64_t since_ns, const FaultBounds& b) {
-  AircraftFallback f;
   if (auto text = first(log.status_texts, [&](const auto& t) {
         return t.wall_ns >= since_ns && t.text.find("ailsafe") != std::string::npos;
       }))
-    f.failsafe_at = text->wall_ns;
+    failsafe_at = text->wall_ns;
   if (auto mode = first(log.aircraft_modes, [&](const auto& m) {
         return m.wall_ns >= since_ns && m.custom_mode == mav::encode_px4_custom_mode(b.loss_mode);
       }))
-    f.shown_at = mode->wall_ns;
+    shown_at = mode->wall_ns;
   for (int64_t t : log.setpoints_forwarded)
-    if (t <= since_ns) f.last_setpoint = t;
-  return f;
-}
-
-nlohmann::json since_or_null(std::optional<int64_t> from, int64_t to) {
-  return from ? nlohmann::json(seconds_between(*from, to)) : nlohmann::json(nullptr);
+    if (t <= since_ns) last_setpoint = t;
+  const double bound = b.of_loss_timeout_s + b.margin_s;
+  require_within(("the aircraft's offboard-loss failsafe after " + cause).c_str(), failsafe_at, since_ns, bound, failures);
+  require_within(("the failsafe mode shown in the aircraft's HEARTBEAT after " + cause).c_str(), shown_at, since_ns,
+                 bound + b.heartbeat_period_s, failures);
+  j["bound_s"] = bound;
+  j["failsafe_after_" + event + "_s"] = delay_or_null(failsafe_at, since_ns);
+  j["failsafe_mode_shown_after_" + event + "_s"] = delay_or_null(shown_at, since_ns);
+  j["last_setpoint_before_" + event + "_s"] =
+      last_setpoint ? nlohmann::json(seconds_between(*last_setpoint, since_ns)) : nlohmann::json();
+  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
 }
 }  // namespace
 
@@ -132,36 +137,24 @@ nlohmann::json assess_twin_kill(const RelayLog& log, int64_t killed_ns, int64_t 
 nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t restored_ns,
                                   const std::vector<LinkEvent>& link, const std::vector<int64_t>& setpoint_stamps,
                                   const FaultBounds& b, std::vector<std::string>& failures) {
-  const auto [failsafe_at, shown_at, last_setpoint] = aircraft_fallback(log, cut_ns, b);
+  nlohmann::json j;
+  j["fault"] = "link_outage";
+  j["cut_ns"] = cut_ns;
+  j["restored_ns"] = restored_ns;
+  j["outage_s"] = seconds_between(cut_ns, restored_ns);
+  judge_aircraft_fallback(log, cut_ns, "cut", "the link was cut", b, failures, j);
   std::optional<int64_t> lost_at, back_at;
   if (auto down = first(link, [&](const LinkEvent& e) { return e.wall_ns >= cut_ns && !e.link_up; })) lost_at = down->wall_ns;
   if (auto up = first(link, [&](const LinkEvent& e) { return e.wall_ns >= restored_ns && e.link_up; })) back_at = up->wall_ns;
   int while_down = 0;
   if (lost_at)
     for (int64_t t : setpoint_stamps) while_down += t > *lost_at && t < restored_ns;
-
-  const double bound = b.of_loss_timeout_s + b.margin_s;
-  require_within("the aircraft's offboard-loss failsafe after the link was cut", failsafe_at, cut_ns, bound, failures);
-  require_within("the failsafe mode shown in the aircraft's HEARTBEAT after the link was cut", shown_at, cut_ns,
-                 bound + b.heartbeat_period_s, failures);
   require_within("the gateway reporting the link down after the cut", lost_at, cut_ns,
                  b.telemetry_timeout_s + b.margin_s, failures);
   require_within("the gateway reporting the link up after it was restored", back_at, restored_ns,
                  b.heartbeat_period_s + b.margin_s, failures);
   if (while_down > 0)
     failures.push_back(std::to_string(while_down) + " setpoint(s) sent while the gateway knew the link was down");
-
-  nlohmann::json j;
-  j["fault"] = "link_outage";
-  j["cut_ns"] = cut_ns;
-  j["restored_ns"] = restored_ns;
-  j["outage_s"] = seconds_between(cut_ns, restored_ns);
-  j["bound_s"] = bound;
-  j["failsafe_after_cut_s"] = delay_or_null(failsafe_at, cut_ns);
-  // On a lossy link the last setpoint may be a few periods older than the cut.
-  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
-  j["last_setpoint_before_cut_s"] = since_or_null(last_setpoint, cut_ns);
-  j["failsafe_mode_shown_after_cut_s"] = delay_or_null(shown_at, cut_ns);
   j["gateway_link_down_after_cut_s"] = delay_or_null(lost_at, cut_ns);
   j["gateway_link_up_after_restore_s"] = delay_or_null(back_at, restored_ns);
   j["setpoints_sent_while_link_down"] = while_down;
@@ -173,34 +166,22 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
 nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64_t end_ns,
                                    const std::optional<GatewayRestart>& restart, const FaultBounds& b,
                                    std::vector<std::string>& failures) {
-  const auto [failsafe_at, shown_at, last_setpoint] = aircraft_fallback(log, killed_ns, b);
+  nlohmann::json j;
+  j["fault"] = "kill_gateway";
+  j["killed_ns"] = killed_ns;
+  judge_aircraft_fallback(log, killed_ns, "kill", "the gateway was killed", b, failures, j);
   const int64_t dead_at = killed_ns + static_cast<int64_t>(b.transit_s * 1e9);  // what it sent just before
   const auto after_kill = std::count_if(log.setpoints_forwarded.begin(), log.setpoints_forwarded.end(),
                                         [&](int64_t t) { return t > dead_at && t <= end_ns; });
   int mode_commands_after_restart = 0;
   if (restart)
     for (const auto& m : log.mode_commands) mode_commands_after_restart += m.wall_ns >= restart->started_ns && m.wall_ns <= end_ns;
-
-  const double bound = b.of_loss_timeout_s + b.margin_s;
-  require_within("the aircraft's offboard-loss failsafe after the gateway was killed", failsafe_at, killed_ns, bound,
-                 failures);
-  require_within("the failsafe mode shown in the aircraft's HEARTBEAT after the gateway was killed", shown_at,
-                 killed_ns, bound + b.heartbeat_period_s, failures);
   if (after_kill > 0)
     failures.push_back(std::to_string(after_kill) + " setpoint(s) reached the aircraft after the gateway was killed" +
                        (restart ? " (the restarted gateway must wait for ENGAGE)" : ""));
   if (mode_commands_after_restart > 0)
     failures.push_back("the restarted gateway sent " + std::to_string(mode_commands_after_restart) +
                        " mode command(s) before it was asked to ENGAGE");
-
-  nlohmann::json j;
-  j["fault"] = "kill_gateway";
-  j["killed_ns"] = killed_ns;
-  j["bound_s"] = bound;
-  j["last_setpoint_before_kill_s"] = since_or_null(last_setpoint, killed_ns);
-  j["failsafe_after_kill_s"] = delay_or_null(failsafe_at, killed_ns);
-  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
-  j["failsafe_mode_shown_after_kill_s"] = delay_or_null(shown_at, killed_ns);
   j["setpoints_after_kill"] = after_kill;
   if (restart) {
     j["restarted_after_kill_s"] = seconds_between(killed_ns, restart->started_ns);

@@ -193,6 +193,12 @@ TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   ASSERT_GT(offered, 0) << poor.dump(2);
   const double share = static_cast<double>(lost) / offered, sigma = std::sqrt(0.2 * 0.8 / offered);
   EXPECT_NEAR(share, 0.2, 4.5 * sigma) << poor.dump(2);
+  // The longest silence the aircraft heard: at least one lost period (runs of losses are certain at this
+  // rate), and short of COM_OF_LOSS_T, or it would have failed safe.
+  EXPECT_GE(poor["longest_setpoint_loss_run"].get<int>(), 1) << poor.dump(2);
+  EXPECT_GT(poor["longest_setpoint_gap_at_aircraft_s"].get<double>(), 1.0 / 30) << poor.dump(2);
+  EXPECT_LT(poor["longest_setpoint_gap_at_aircraft_s"].get<double>(), 1.0) << poor.dump(2);
+  EXPECT_DOUBLE_EQ(poor["burst_length"].get<double>(), 1.0 / 0.8) << "independent losses by default";
   EXPECT_GT(poor["datagrams_lost_to_aircraft"].get<int>(), 0);
   EXPECT_GT(poor["datagrams_lost_from_aircraft"].get<int>(), 0);
   const auto& f = summary["faults"][1];
@@ -270,6 +276,13 @@ TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {
   r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", no_relay.string()});
   EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("relay"), std::string::npos) << r.out << r.err;
+  // Half the datagrams lost independently already come in runs of 2 on average; a mean burst of 1.5 cannot be.
+  const auto short_bursts = write_scenario(
+      "    - {name: poor, kind: link_degrade, loss_ratio: 0.5, burst_length: 1.5, duration_s: 1}\n",
+      "  link: {relay: true}\n");
+  r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", short_bursts.string()});
+  EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("burst_length"), std::string::npos) << r.out << r.err;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ add_subdirectory(hash)
 if(VDT_WITH_BUS)
   add_subdirectory(bus)
   add_subdirectory(vdt)
+  add_subdirectory(scenario)  # the scenario's link model, beside the libraries
 endif()
 add_subdirectory(aero)
 add_subdirectory(vehicle)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
 
 namespace vdt::scenario {
 namespace {
@@ -211,6 +212,22 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
   const int offered = in_window(after.setpoints_offered), lost = in_window(after.setpoints_lost);
   const int reached = in_window(after.setpoints_forwarded);  // by delivery, so the delay shifts a few across the end
   const double window_s = seconds_between(begin_ns, end_ns);
+  // What a burst does: the longest the aircraft went without a setpoint (PX4 fails safe past COM_OF_LOSS_T),
+  // and the longest run of the gateway's setpoints lost in a row.
+  int64_t longest_gap = 0, previous = begin_ns;
+  for (int64_t t : after.setpoints_forwarded)
+    if (t > begin_ns && t <= end_ns) {
+      longest_gap = std::max(longest_gap, t - previous);
+      previous = t;
+    }
+  longest_gap = std::max(longest_gap, end_ns - previous);
+  const std::set<int64_t> lost_at(after.setpoints_lost.begin(), after.setpoints_lost.end());
+  int run = 0, longest_run = 0;
+  for (int64_t t : after.setpoints_offered) {
+    if (t < begin_ns || t > end_ns) continue;
+    run = lost_at.count(t) ? run + 1 : 0;
+    longest_run = std::max(longest_run, run);
+  }
   if (left_offboard > 0 || failsafes > 0) failures.push_back("the aircraft left Offboard on a degraded link");
   if (link_down > 0) failures.push_back("the gateway reported the degraded link down");
   if (disengaged > 0) failures.push_back("the gateway left ENGAGED on a degraded link");
@@ -224,6 +241,8 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
   j["setpoints_out_of_order"] = after.setpoints_out_of_order - before.setpoints_out_of_order;
   j["setpoint_rate_from_gateway_hz"] = window_s > 0 ? offered / window_s : 0.0;
   j["setpoint_rate_at_aircraft_hz"] = window_s > 0 ? reached / window_s : 0.0;
+  j["longest_setpoint_loss_run"] = longest_run;
+  j["longest_setpoint_gap_at_aircraft_s"] = seconds_between(0, longest_gap);
   j["datagrams_lost_to_aircraft"] = after.dropped_up - before.dropped_up;
   j["datagrams_lost_from_aircraft"] = after.dropped_down - before.dropped_down;
   j["aircraft_mode_changes"] = left_offboard;

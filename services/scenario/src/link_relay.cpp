@@ -37,16 +37,18 @@ void LinkRelay::cut() {
 
 void LinkRelay::impair(const LinkImpairment& i) {
   std::lock_guard lock(mutex_);
+  const LossProcess loss(i.loss_ratio, i.burst_length);  // before anything changes, in case it throws
+  up_loss_ = loss;
+  down_loss_ = loss;
   impairment_ = i;
-  lose_ = std::bernoulli_distribution(i.loss_ratio);
   jitter_ = std::uniform_real_distribution<double>(0.0, i.jitter_s);
   up_random_.seed(up_seed);
   down_random_.seed(down_seed);
 }
 
-bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, mr::UdpSocket& via,
+bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss, mr::UdpSocket& via,
                      const mr::Ipv4Address& to, std::optional<uint32_t> setpoint_ms) {
-  if (impairment_.loss_ratio > 0.0 && lose_(random)) return false;
+  if (loss.lose(random)) return false;
   const double delay_s = impairment_.delay_s + (impairment_.jitter_s > 0.0 ? jitter_(random) : 0.0);
   if (delay_s > 0.0) {
     const auto due = std::chrono::steady_clock::now() +
@@ -136,7 +138,7 @@ void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
     }
   });
   if (setpoint_ms) log_.setpoints_offered.push_back(at);
-  const bool forward = !cut_ && pass(datagram, up_random_, to_aircraft_, aircraft_, setpoint_ms);
+  const bool forward = !cut_ && pass(datagram, up_random_, up_loss_, to_aircraft_, aircraft_, setpoint_ms);
   if (!forward) {
     ++log_.dropped_up;
     if (setpoint_ms) log_.setpoints_lost.push_back(at);
@@ -146,7 +148,7 @@ void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
 
 void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, to_gateway_, *gateway_, std::nullopt);
+  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, down_loss_, to_gateway_, *gateway_, std::nullopt);
   if (!forward) ++log_.dropped_down;
   down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (auto hb = mav::decode<mav::Heartbeat>(f)) {

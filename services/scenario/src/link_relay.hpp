@@ -1,7 +1,7 @@
 // The radio link of the scenario as a UDP relay between the gateway and the aircraft: it forwards every
 // datagram of the two unchanged (a stranger's are dropped), can be cut (both directions lost) to play a link
-// outage or impaired (a share of the datagrams lost at random, the rest delayed, with jitter that reorders
-// them) to play a poor radio, and reads the MAVLink going through so
+// outage or impaired (a share of the datagrams lost at random, alone or in bursts, the rest delayed, with
+// jitter that reorders them) to play a poor radio, and reads the MAVLink going through so
 // the scenario can say what actually reached the aircraft and what the aircraft did — also while cut,
 // because it still hears the aircraft's side (like a ground probe next to the aircraft).
 #pragma once
@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "loss_process.hpp"
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 
@@ -57,9 +58,10 @@ struct RelayLog {
 // Both directions alike. Each direction draws from its own generator, seeded afresh by every impair(), so the
 // n-th datagram after the impairment starts has the same fate in every run, whatever the other direction does.
 struct LinkImpairment {
-  double loss_ratio = 0.0;  // 0..1, each datagram independently
-  double delay_s = 0.0;     // added to every datagram that is not lost
-  double jitter_s = 0.0;    // plus a uniform 0..jitter_s of its own, so datagrams overtake each other
+  double loss_ratio = 0.0;                  // mean share lost, 0..1
+  std::optional<double> burst_length;       // mean run of consecutive losses (LossProcess); none: independent
+  double delay_s = 0.0;                     // added to every datagram that is not lost
+  double jitter_s = 0.0;                    // plus a uniform 0..jitter_s of its own, so datagrams overtake each other
 };
 
 class LinkRelay {
@@ -70,7 +72,7 @@ class LinkRelay {
 
   void cut();  // also what is still in flight (delayed by an impairment) is lost
   void restore() { cut_ = false; }
-  void impair(const LinkImpairment& i);
+  void impair(const LinkImpairment& i);  // throws std::invalid_argument for an impossible loss process
   void clear_impairment() { impair({}); }
   RelayLog log() const;
 
@@ -80,7 +82,7 @@ class LinkRelay {
   void from_aircraft(std::span<const uint8_t> datagram, int64_t at);
   // False when the datagram is lost; else sent now or queued for its delay (relay thread only). A setpoint's
   // delivery is logged when it actually leaves for the aircraft.
-  bool pass(std::span<const uint8_t> datagram, std::mt19937& random, mavlink_router::UdpSocket& via,
+  bool pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss, mavlink_router::UdpSocket& via,
             const mavlink_router::Ipv4Address& to, std::optional<uint32_t> setpoint_ms);
   void flush_due();
   void new_gateway(const mavlink_router::Ipv4Address& from);
@@ -100,7 +102,7 @@ class LinkRelay {
   std::atomic<bool> cut_{false};
   LinkImpairment impairment_;  // under mutex_
   std::mt19937 up_random_, down_random_;  // under mutex_
-  std::bernoulli_distribution lose_{0.0};
+  LossProcess up_loss_, down_loss_;       // under mutex_; each direction has its own burst state
   std::uniform_real_distribution<double> jitter_{0.0, 0.0};
   std::multimap<std::chrono::steady_clock::time_point, Delayed> delayed_;  // by due time; under mutex_
   std::optional<uint32_t> last_setpoint_ms_;                                // the newest handed on

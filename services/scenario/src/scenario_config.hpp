@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,7 @@ struct Step {
   double velocity_ned_mps[3] = {0, 0, 0};  // Velocity
   double altitude_m = 0;                   // Takeoff: height above the take-off point
   double loss_ratio = 0;                   // LinkDegrade: share of datagrams lost, each way
+  std::optional<double> burst_length;      // LinkDegrade: mean run of consecutive losses; none: independent
   double delay_s = 0;                      // LinkDegrade: added to every datagram, each way
   double jitter_s = 0;                     // LinkDegrade: plus 0..jitter_s per datagram (reorders them)
   bool restart = false;                    // KillGateway: start a new gateway after duration_s

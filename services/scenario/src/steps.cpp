@@ -196,9 +196,10 @@ void Runner::cut_link(const Step& st) {
 void Runner::degrade_link(const Step& st) {
   const RelayLog before = relay_->log();
   const int64_t begin = wall_clock_ns();
-  relay_->impair({st.loss_ratio, st.delay_s, st.jitter_s});
+  relay_->impair({st.loss_ratio, st.burst_length, st.delay_s, st.jitter_s});
   say("link degraded for " + std::to_string(st.duration_s) + " s: " + std::to_string(st.loss_ratio * 100.0) +
-      " % lost, " + std::to_string(st.delay_s * 1000.0) + " ms + 0.." + std::to_string(st.jitter_s * 1000.0) +
+      " % lost" +
+      (st.burst_length ? " in bursts of " + std::to_string(*st.burst_length) + " on average" : std::string()) + ", " + std::to_string(st.delay_s * 1000.0) + " ms + 0.." + std::to_string(st.jitter_s * 1000.0) +
       " ms added, each way");
   const bool ok = pause(st.duration_s, st.name);
   msg::LinkStatus at_end;
@@ -218,6 +219,7 @@ void Runner::degrade_link(const Step& st) {
   auto j = assess_link_degraded(before, relay_->log(), begin, end, events, bounds_, failures_);
   j["step"] = st.name;
   j["loss_ratio"] = st.loss_ratio;
+  j["burst_length"] = st.burst_length.value_or(LossProcess::independent_burst_length(st.loss_ratio));
   j["delay_s"] = st.delay_s;
   j["jitter_s"] = st.jitter_s;
   j["gateway_round_trip_time_s"] = at_end.round_trip_time_s();

@@ -1,6 +1,6 @@
 // flight-dynamics as a real process on a real bus: it publishes the twin at its state rate, flies a takeoff,
-// rejects malformed and out-of-envelope commands on the Event topic without applying them, and jumps onto a
-// re-anchor state from the D2P gateway.
+// rejects malformed and out-of-envelope commands on the Event topic without applying them, jumps onto a
+// re-anchor state from the D2P gateway, and flies several vehicles each from its own commands.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include "vdt/bus/reader.hpp"
@@ -24,12 +25,14 @@ using vdt::testing::eventually;
 
 namespace {
 
-fs::path write_config(const std::string& extra = "") {
+constexpr const char* kOneVehicle = "    - id: kp2-t\n      start_ned_m: [0, 0, 0]\n";
+
+fs::path write_config(const std::string& extra = "", const std::string& vehicles = kOneVehicle) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("fd-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "fd.yaml") << "flight_dynamics:\n  aerodb: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
                                  << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
-                                 << "\n" << extra << "  vehicles:\n    - id: kp2-t\n      start_ned_m: [0, 0, 0]\n";
+                                 << "\n" << extra << "  vehicles:\n" << vehicles;
   return dir / "fd.yaml";
 }
 
@@ -47,6 +50,7 @@ class FlightDynamics : public ::testing::Test {
                                                                  if (!m.valid_data) return;
                                                                  std::lock_guard lock(mutex_);
                                                                  last_ = s;
+                                                                 by_vehicle_[s.vehicle_id().c_str()] = s;
                                                                  ++count_;
                                                                });
     events_ = std::make_unique<bus::Reader<msg::Event>>(*participant_, bus::topics::event,
@@ -84,11 +88,17 @@ class FlightDynamics : public ::testing::Test {
     std::lock_guard lock(mutex_);
     return last_;
   }
+  std::optional<msg::VehicleState> last_of(const std::string& vehicle) {
+    std::lock_guard lock(mutex_);
+    auto it = by_vehicle_.find(vehicle);
+    return it == by_vehicle_.end() ? std::nullopt : std::optional(it->second);
+  }
 
   int domain_ = 0;
   uint32_t sequence_ = 0;
   std::mutex mutex_;
   msg::VehicleState last_;
+  std::map<std::string, msg::VehicleState> by_vehicle_;
   uint64_t count_ = 0;
   std::vector<msg::Event> events_seen_;
   std::unique_ptr<bus::Participant> participant_;
@@ -184,6 +194,36 @@ TEST_F(FlightDynamics, TransitionsToFixedWingAndBackAnnouncingEachPhase) {
   const std::string text = has_event("vtol.mc")->text().c_str();
   EXPECT_NE(text.find("back transition ended on speed reached"), std::string::npos) << text;
   EXPECT_GT(-last().position_ned_m().z(), 38.0) << "no altitude lost through both transitions";
+  fd.signal(SIGTERM);
+  EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
+}
+
+// Several twins in one process, each an instance of the keyed topic: a command flies only the vehicle it names,
+// and one for a vehicle this process does not fly is rejected, naming it.
+TEST_F(FlightDynamics, FliesEachOfSeveralVehiclesOnlyFromItsOwnCommands) {
+  vdt::testing::ChildProcess fd(
+      vdt::testing::program_path("flight-dynamics"),
+      {"--config", write_config("", std::string(kOneVehicle) + "    - id: kp2-u\n      start_ned_m: [20, 0, 0]\n").string()});
+  ASSERT_TRUE(eventually([&] { return last_of("kp2-t") && last_of("kp2-u"); }, 20s)) << fd.stderr_text();
+  EXPECT_NEAR(last_of("kp2-u")->position_ned_m().x(), 20.0, 0.1);
+  ASSERT_TRUE(commands_->wait_for_readers(1, 10s));
+  auto stranger = command(msg::COMMAND_KIND_TAKEOFF);
+  stranger.vehicle_id("kp2-x");
+  stranger.takeoff_altitude_m(5.0);
+  commands_->write(stranger);
+  auto takeoff = command(msg::COMMAND_KIND_TAKEOFF);
+  takeoff.vehicle_id("kp2-u");
+  takeoff.takeoff_altitude_m(5.0);
+  commands_->write(takeoff);
+  ASSERT_TRUE(eventually([&] { return event_for(stranger.sequence_number(), "command.rejected").has_value(); }, 10s));
+  EXPECT_NE(std::string(event_for(stranger.sequence_number(), "command.rejected")->text().c_str()).find("kp2-x"),
+            std::string::npos);
+  EXPECT_TRUE(eventually([&] { return -last_of("kp2-u")->position_ned_m().z() > 4.5; }, 25s))
+      << "altitude " << -last_of("kp2-u")->position_ned_m().z();
+  EXPECT_NEAR(last_of("kp2-u")->position_ned_m().x(), 20.0, 0.5) << "it climbs where it stood";
+  const auto other = *last_of("kp2-t");
+  EXPECT_FALSE(other.armed()) << "the other twin was not commanded";
+  EXPECT_NEAR(other.position_ned_m().z(), 0.0, 0.3);
   fd.signal(SIGTERM);
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
 }

@@ -30,9 +30,12 @@ constexpr const char* kOneVehicle = "    - id: kp2-t\n      start_ned_m: [0, 0, 
 fs::path write_config(const std::string& extra = "", const std::string& vehicles = kOneVehicle) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("fd-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::ofstream(dir / "fd.yaml") << "flight_dynamics:\n  aerodb: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
-                                 << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
-                                 << "\n" << extra << "  vehicles:\n" << vehicles;
+  std::ofstream(dir / "fd.yaml")
+      << "flight_dynamics:\n  aerodb: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
+      << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
+      << "\n"
+      << extra << "  vehicles:\n"
+      << vehicles;
   return dir / "fd.yaml";
 }
 
@@ -198,12 +201,14 @@ TEST_F(FlightDynamics, TransitionsToFixedWingAndBackAnnouncingEachPhase) {
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
 }
 
-// Several twins in one process, each an instance of the keyed topic: a command flies only the vehicle it names,
-// and one for a vehicle this process does not fly is rejected, naming it.
+// Several twins in one process, each an instance of the keyed topic: a command flies only the vehicle it
+// names, and one for a vehicle this process does not fly is rejected, naming it.
 TEST_F(FlightDynamics, FliesEachOfSeveralVehiclesOnlyFromItsOwnCommands) {
   vdt::testing::ChildProcess fd(
       vdt::testing::program_path("flight-dynamics"),
-      {"--config", write_config("", std::string(kOneVehicle) + "    - id: kp2-u\n      start_ned_m: [20, 0, 0]\n").string()});
+      {"--config",
+       write_config("", std::string(kOneVehicle) + "    - id: kp2-u\n      start_ned_m: [20, 0, 0]\n")
+           .string()});
   ASSERT_TRUE(eventually([&] { return last_of("kp2-t") && last_of("kp2-u"); }, 20s)) << fd.stderr_text();
   EXPECT_NEAR(last_of("kp2-u")->position_ned_m().x(), 20.0, 0.1);
   ASSERT_TRUE(commands_->wait_for_readers(1, 10s));
@@ -215,9 +220,11 @@ TEST_F(FlightDynamics, FliesEachOfSeveralVehiclesOnlyFromItsOwnCommands) {
   takeoff.vehicle_id("kp2-u");
   takeoff.takeoff_altitude_m(5.0);
   commands_->write(takeoff);
-  ASSERT_TRUE(eventually([&] { return event_for(stranger.sequence_number(), "command.rejected").has_value(); }, 10s));
-  EXPECT_NE(std::string(event_for(stranger.sequence_number(), "command.rejected")->text().c_str()).find("kp2-x"),
-            std::string::npos);
+  ASSERT_TRUE(
+      eventually([&] { return event_for(stranger.sequence_number(), "command.rejected").has_value(); }, 10s));
+  EXPECT_NE(
+      std::string(event_for(stranger.sequence_number(), "command.rejected")->text().c_str()).find("kp2-x"),
+      std::string::npos);
   EXPECT_TRUE(eventually([&] { return -last_of("kp2-u")->position_ned_m().z() > 4.5; }, 25s))
       << "altitude " << -last_of("kp2-u")->position_ned_m().z();
   EXPECT_NEAR(last_of("kp2-u")->position_ned_m().x(), 20.0, 0.5) << "it climbs where it stood";

@@ -276,7 +276,8 @@ TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {
   r = vdt::testing::run_program(program_path("vdt-scenario"), {"--config", no_relay.string()});
   EXPECT_EQ(r.exit_code, 78) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("relay"), std::string::npos) << r.out << r.err;
-  // Half the datagrams lost independently already come in runs of 2 on average; a mean burst of 1.5 cannot be.
+  // Half the datagrams lost independently already come in runs of 2 on average; a mean burst of 1.5 cannot
+  // be.
   const auto short_bursts = write_scenario(
       "    - {name: poor, kind: link_degrade, loss_ratio: 0.5, burst_length: 1.5, duration_s: 1}\n",
       "  link: {relay: true}\n");

@@ -1,5 +1,7 @@
 #include "faults.hpp"
 
+#include "text.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -11,12 +13,6 @@ namespace {
 namespace mav = vdt::mavlink;
 
 double seconds_between(int64_t from_ns, int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * 1e-9; }
-
-std::string fixed(double v, int digits = 3) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
 
 template <class T, class Pred>
 std::optional<T> first(const std::vector<T>& v, Pred p) {
@@ -44,8 +40,9 @@ void require_within(const char* what, std::optional<int64_t> at, int64_t from, d
 // COM_OF_LOSS_T plus the margin and the COM_OBL_RC_ACT mode in its HEARTBEAT within a heartbeat more, each a
 // failure if late or missing. Into `j` as ..._after_<event>_s, with the last setpoint it had got by then: PX4
 // times COM_OF_LOSS_T from that one, which on a lossy link is a few periods older than the event.
-void judge_aircraft_fallback(const RelayLog& log, int64_t since_ns, const std::string& event, const std::string& cause,
-                             const FaultBounds& b, std::vector<std::string>& failures, nlohmann::json& j) {
+void judge_aircraft_fallback(const RelayLog& log, int64_t since_ns, const std::string& event,
+                             const std::string& cause, const FaultBounds& b,
+                             std::vector<std::string>& failures, nlohmann::json& j) {
   std::optional<int64_t> failsafe_at, shown_at, last_setpoint;
   if (auto text = first(log.status_texts, [&](const auto& t) {
         return t.wall_ns >= since_ns && t.text.find("ailsafe") != std::string::npos;
@@ -58,15 +55,17 @@ void judge_aircraft_fallback(const RelayLog& log, int64_t since_ns, const std::s
   for (int64_t t : log.setpoints_forwarded)
     if (t <= since_ns) last_setpoint = t;
   const double bound = b.of_loss_timeout_s + b.margin_s;
-  require_within(("the aircraft's offboard-loss failsafe after " + cause).c_str(), failsafe_at, since_ns, bound, failures);
-  require_within(("the failsafe mode shown in the aircraft's HEARTBEAT after " + cause).c_str(), shown_at, since_ns,
-                 bound + b.heartbeat_period_s, failures);
+  require_within(("the aircraft's offboard-loss failsafe after " + cause).c_str(), failsafe_at, since_ns,
+                 bound, failures);
+  require_within(("the failsafe mode shown in the aircraft's HEARTBEAT after " + cause).c_str(), shown_at,
+                 since_ns, bound + b.heartbeat_period_s, failures);
   j["bound_s"] = bound;
   j["failsafe_after_" + event + "_s"] = delay_or_null(failsafe_at, since_ns);
   j["failsafe_mode_shown_after_" + event + "_s"] = delay_or_null(shown_at, since_ns);
   j["last_setpoint_before_" + event + "_s"] =
       last_setpoint ? nlohmann::json(seconds_between(*last_setpoint, since_ns)) : nlohmann::json();
-  j["failsafe_after_last_setpoint_s"] = last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
+  j["failsafe_after_last_setpoint_s"] =
+      last_setpoint ? delay_or_null(failsafe_at, *last_setpoint) : nlohmann::json();
 }
 }  // namespace
 
@@ -155,7 +154,8 @@ nlohmann::json assess_link_outage(const RelayLog& log, int64_t cut_ns, int64_t r
   require_within("the gateway reporting the link up after it was restored", back_at, restored_ns,
                  b.heartbeat_period_s + b.margin_s, failures);
   if (while_down > 0)
-    failures.push_back(std::to_string(while_down) + " setpoint(s) sent while the gateway knew the link was down");
+    failures.push_back(std::to_string(while_down) +
+                       " setpoint(s) sent while the gateway knew the link was down");
   j["gateway_link_down_after_cut_s"] = delay_or_null(lost_at, cut_ns);
   j["gateway_link_up_after_restore_s"] = delay_or_null(back_at, restored_ns);
   j["setpoints_sent_while_link_down"] = while_down;
@@ -176,7 +176,8 @@ nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64
                                         [&](int64_t t) { return t > dead_at && t <= end_ns; });
   int mode_commands_after_restart = 0;
   if (restart)
-    for (const auto& m : log.mode_commands) mode_commands_after_restart += m.wall_ns >= restart->started_ns && m.wall_ns <= end_ns;
+    for (const auto& m : log.mode_commands)
+      mode_commands_after_restart += m.wall_ns >= restart->started_ns && m.wall_ns <= end_ns;
   if (after_kill > 0)
     failures.push_back(std::to_string(after_kill) + " setpoint(s) reached the aircraft after the gateway was killed" +
                        (restart ? " (the restarted gateway must wait for ENGAGE)" : ""));

@@ -46,8 +46,8 @@ void LinkRelay::impair(const LinkImpairment& i) {
   down_random_.seed(down_seed);
 }
 
-bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss, mr::UdpSocket& via,
-                     const mr::Ipv4Address& to, std::optional<uint32_t> setpoint_ms) {
+bool LinkRelay::pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss,
+                     mr::UdpSocket& via, const mr::Ipv4Address& to, std::optional<uint32_t> setpoint_ms) {
   if (loss.lose(random)) return false;
   const double delay_s = impairment_.delay_s + (impairment_.jitter_s > 0.0 ? jitter_(random) : 0.0);
   if (delay_s > 0.0) {
@@ -148,7 +148,8 @@ void LinkRelay::from_gateway(std::span<const uint8_t> datagram, int64_t at) {
 
 void LinkRelay::from_aircraft(std::span<const uint8_t> datagram, int64_t at) {
   std::lock_guard lock(mutex_);
-  const bool forward = !cut_ && gateway_.has_value() && pass(datagram, down_random_, down_loss_, to_gateway_, *gateway_, std::nullopt);
+  const bool forward = !cut_ && gateway_.has_value() &&
+                       pass(datagram, down_random_, down_loss_, to_gateway_, *gateway_, std::nullopt);
   if (!forward) ++log_.dropped_down;
   down_parser_.feed_datagram(datagram, [&](const mav::Frame& f) {
     if (auto hb = mav::decode<mav::Heartbeat>(f)) {

@@ -10,8 +10,8 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -44,24 +44,25 @@ struct RelayLog {
     int64_t wall_ns;
     std::string text;
   };
-  std::vector<int64_t> setpoints_offered;    // SET_POSITION_TARGET_LOCAL_NED from the gateway, lost or not
-  std::vector<int64_t> setpoints_lost;       // those the relay dropped (cut or impaired), when offered
-  std::vector<int64_t> setpoints_forwarded;  // those handed on to the aircraft, when (after any added delay)
-  uint64_t setpoints_out_of_order = 0;       // handed on after a newer one (time_boot_ms), by the jitter
-  std::vector<ModeCommand> mode_commands;    // DO_SET_MODE from the gateway
-  std::vector<Ack> acks;                     // COMMAND_ACK from the aircraft
-  std::vector<Mode> aircraft_modes;          // each HEARTBEAT whose mode or armed flag changed
-  std::vector<Text> status_texts;            // STATUSTEXT from the aircraft
+  std::vector<int64_t> setpoints_offered;     // SET_POSITION_TARGET_LOCAL_NED from the gateway, lost or not
+  std::vector<int64_t> setpoints_lost;        // those the relay dropped (cut or impaired), when offered
+  std::vector<int64_t> setpoints_forwarded;   // those handed on to the aircraft, when (after any added delay)
+  uint64_t setpoints_out_of_order = 0;        // handed on after a newer one (time_boot_ms), by the jitter
+  std::vector<ModeCommand> mode_commands;     // DO_SET_MODE from the gateway
+  std::vector<Ack> acks;                      // COMMAND_ACK from the aircraft
+  std::vector<Mode> aircraft_modes;           // each HEARTBEAT whose mode or armed flag changed
+  std::vector<Text> status_texts;             // STATUSTEXT from the aircraft
   uint64_t dropped_up = 0, dropped_down = 0;  // datagrams lost (cut, or impaired)
 };
 
 // Both directions alike. Each direction draws from its own generator, seeded afresh by every impair(), so the
-// n-th datagram after the impairment starts has the same fate in every run, whatever the other direction does.
+// n-th datagram after the impairment starts has the same fate in every run, whatever the other direction
+// does.
 struct LinkImpairment {
-  double loss_ratio = 0.0;                  // mean share lost, 0..1
-  std::optional<double> burst_length;       // mean run of consecutive losses (LossProcess); none: independent
-  double delay_s = 0.0;                     // added to every datagram that is not lost
-  double jitter_s = 0.0;                    // plus a uniform 0..jitter_s of its own, so datagrams overtake each other
+  double loss_ratio = 0.0;             // mean share lost, 0..1
+  std::optional<double> burst_length;  // mean run of consecutive losses (LossProcess); none: independent
+  double delay_s = 0.0;                // added to every datagram that is not lost
+  double jitter_s = 0.0;               // plus 0..jitter_s (uniform) each, so they overtake each other
 };
 
 class LinkRelay {
@@ -82,8 +83,9 @@ class LinkRelay {
   void from_aircraft(std::span<const uint8_t> datagram, int64_t at);
   // False when the datagram is lost; else sent now or queued for its delay (relay thread only). A setpoint's
   // delivery is logged when it actually leaves for the aircraft.
-  bool pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss, mavlink_router::UdpSocket& via,
-            const mavlink_router::Ipv4Address& to, std::optional<uint32_t> setpoint_ms);
+  bool pass(std::span<const uint8_t> datagram, std::mt19937& random, LossProcess& loss,
+            mavlink_router::UdpSocket& via, const mavlink_router::Ipv4Address& to,
+            std::optional<uint32_t> setpoint_ms);
   void flush_due();
   void new_gateway(const mavlink_router::Ipv4Address& from);
   void delivered(std::optional<uint32_t> setpoint_ms);
@@ -100,12 +102,12 @@ class LinkRelay {
   std::optional<mavlink_router::Ipv4Address> gateway_;  // relay thread only
   mavlink::StreamParser up_parser_, down_parser_;
   std::atomic<bool> cut_{false};
-  LinkImpairment impairment_;  // under mutex_
+  LinkImpairment impairment_;             // under mutex_
   std::mt19937 up_random_, down_random_;  // under mutex_
   LossProcess up_loss_, down_loss_;       // under mutex_; each direction has its own burst state
   std::uniform_real_distribution<double> jitter_{0.0, 0.0};
   std::multimap<std::chrono::steady_clock::time_point, Delayed> delayed_;  // by due time; under mutex_
-  std::optional<uint32_t> last_setpoint_ms_;                                // the newest handed on
+  std::optional<uint32_t> last_setpoint_ms_;                               // the newest handed on
   mutable std::mutex mutex_;
   RelayLog log_;
   std::optional<std::pair<uint32_t, bool>> last_mode_;

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "text.hpp"
+
 namespace vdt::scenario {
 
 class LossProcess {
@@ -23,15 +25,15 @@ class LossProcess {
   // std::invalid_argument naming the parameter otherwise.
   LossProcess(double loss_ratio, std::optional<double> burst_length) {
     if (!(loss_ratio >= 0.0 && loss_ratio < 1.0))
-      throw std::invalid_argument("loss_ratio " + std::to_string(loss_ratio) + " is not in [0, 1)");
+      throw std::invalid_argument("loss_ratio " + number(loss_ratio) + " is not in [0, 1)");
     if (loss_ratio == 0.0) return;
     const double independent = independent_burst_length(loss_ratio);
     const double length = burst_length.value_or(independent);
     // A little slack so that the independent length written out in decimals is accepted.
     if (!(length >= independent * (1.0 - 1e-9)))
-      throw std::invalid_argument("burst_length " + std::to_string(length) + " is shorter than the " +
-                                  std::to_string(independent) + " datagrams that independent losses of " +
-                                  std::to_string(loss_ratio) + " already give");
+      throw std::invalid_argument("burst_length " + number(length) + " is shorter than the " +
+                                  number(independent) + " datagrams that independent losses of " +
+                                  number(loss_ratio) + " already give");
     // Stationary share lost = after_kept / (after_kept + 1 / length) = loss_ratio.
     after_lost_ = 1.0 - 1.0 / length;
     after_kept_ = std::min(1.0, loss_ratio / (length * (1.0 - loss_ratio)));

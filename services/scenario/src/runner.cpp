@@ -1,4 +1,5 @@
 #include "runner.hpp"
+#include "text.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -168,7 +169,7 @@ bool Runner::engage_aircraft(double timeout_s) {
       std::this_thread::sleep_for(20ms);
     }
   }
-  failures_.push_back("the aircraft was not engaged within " + std::to_string(timeout_s) + " s");
+  failures_.push_back("the aircraft was not engaged within " + number(timeout_s) + " s");
   return false;
 }
 
@@ -200,7 +201,7 @@ void Runner::stop_all() {
     const bool was_running = c.running();
     auto rc = c.stop(std::chrono::milliseconds(static_cast<int64_t>(cfg_.stop_timeout_s * 1000)));
     if (!rc) {
-      failures_.push_back(c.name() + " did not stop within " + std::to_string(cfg_.stop_timeout_s) + " s (killed)");
+      failures_.push_back(c.name() + " did not stop within " + number(cfg_.stop_timeout_s) + " s (killed)");
       continue;
     }
     if (*rc != 0) {

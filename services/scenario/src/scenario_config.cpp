@@ -1,6 +1,7 @@
 #include "scenario_config.hpp"
 
 #include "loss_process.hpp"
+#include "text.hpp"
 
 namespace vdt::scenario {
 
@@ -69,8 +70,9 @@ ScenarioConfig read_scenario(const config::Node& root) {
         st.burst_length = e.get_in("burst_length", 1.0, 10000.0);
         const double independent = LossProcess::independent_burst_length(st.loss_ratio);
         if (*st.burst_length < independent * (1.0 - 1e-9))
-          e.child("burst_length").fail("at least 1 / (1 - loss_ratio) = " + std::to_string(independent) +
-                                       " datagrams: independent losses already give runs that long");
+          e.child("burst_length")
+              .fail("at least 1 / (1 - loss_ratio) = " + number(independent) +
+                    " datagrams: independent losses already give runs that long");
       }
       st.delay_s = e.get_in("delay_s", 0.0, 2.0, 0.0);
       st.jitter_s = e.get_in("jitter_s", 0.0, 2.0, 0.0);

@@ -1,6 +1,7 @@
 // The script: operator steps go to the twin as OperatorCommands (velocity repeated like a held stick),
 // engagement steps go to the gateway, fault steps break a part and check what the loop did about it.
 #include "runner.hpp"
+#include "text.hpp"
 
 namespace vdt::scenario {
 namespace {
@@ -91,9 +92,9 @@ void Runner::run_operator_step(bus::Writer<msg::OperatorCommand>& commands, cons
   if (st.kind == StepKind::Land) {
     std::lock_guard lock(obs_.mutex);
     if (obs_.twin.landed_state() != msg::LANDED_STATE_ON_GROUND)
-      failures_.push_back("the twin had not landed after " + std::to_string(st.duration_s) + " s");
+      failures_.push_back("the twin had not landed after " + number(st.duration_s) + " s");
     else if (follow && obs_.physical.landed_state() != msg::LANDED_STATE_ON_GROUND)
-      failures_.push_back("the aircraft had not followed the twin to the ground after " + std::to_string(st.duration_s) + " s");
+      failures_.push_back("the aircraft had not followed the twin to the ground after " + number(st.duration_s) + " s");
   }
 }
 
@@ -107,7 +108,7 @@ std::optional<int64_t> Runner::kill_part(const std::string& name, const Step& st
   const int64_t killed = wall_clock_ns();
   part->kill_as_fault();
   say("killed " + name + " (pid " + std::to_string(part->pid()) + ") with SIGKILL; " +
-      (st.restart ? "restarting it after " : "watching for ") + std::to_string(st.duration_s) + " s");
+      (st.restart ? "restarting it after " : "watching for ") + number(st.duration_s) + " s");
   return killed;
 }
 
@@ -172,7 +173,7 @@ std::optional<GatewayRestart> Runner::restart_gateway(const std::string& step) {
 void Runner::cut_link(const Step& st) {
   const int64_t cut = wall_clock_ns();
   relay_->cut();
-  say("link cut for " + std::to_string(st.duration_s) + " s");
+  say("link cut for " + number(st.duration_s) + " s");
   const bool ok = pause(st.duration_s, st.name);
   relay_->restore();
   const int64_t restored = wall_clock_ns();
@@ -197,9 +198,11 @@ void Runner::degrade_link(const Step& st) {
   const RelayLog before = relay_->log();
   const int64_t begin = wall_clock_ns();
   relay_->impair({st.loss_ratio, st.burst_length, st.delay_s, st.jitter_s});
-  say("link degraded for " + std::to_string(st.duration_s) + " s: " + std::to_string(st.loss_ratio * 100.0) +
+  say("link degraded for " + number(st.duration_s) + " s: " + number(st.loss_ratio * 100.0) +
       " % lost" +
-      (st.burst_length ? " in bursts of " + std::to_string(*st.burst_length) + " on average" : std::string()) + ", " + std::to_string(st.delay_s * 1000.0) + " ms + 0.." + std::to_string(st.jitter_s * 1000.0) +
+      (st.burst_length ? " in bursts of " + number(*st.burst_length) + " on average"
+                       : std::string()) +
+      ", " + number(st.delay_s * 1000.0) + " ms + 0.." + number(st.jitter_s * 1000.0) +
       " ms added, each way");
   const bool ok = pause(st.duration_s, st.name);
   msg::LinkStatus at_end;
@@ -249,7 +252,7 @@ void Runner::land_aircraft(const Step& st) {
 void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
   bool faulted = false;
   for (const auto& st : cfg_.steps) {
-    say("step " + st.name + " (" + std::string(name(st.kind)) + ", up to " + std::to_string(st.duration_s) + " s)");
+    say("step " + st.name + " (" + std::string(name(st.kind)) + ", up to " + number(st.duration_s) + " s)");
     const size_t failures_before = failures_.size();
     switch (st.kind) {
       case StepKind::Engage:

@@ -12,6 +12,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "vdt/testing/child_process.hpp"
 
@@ -39,6 +41,24 @@ fs::path copy_config(const fs::path& dir, const std::string& name, std::vector<s
   return out;
 }
 
+// The last lines of every part's log in a run directory: what a failed run's parts said last.
+std::string log_tails(const fs::path& run_dir, size_t lines = 25) {
+  std::string out;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(run_dir, ec)) {
+    if (entry.path().extension() != ".log") continue;
+    std::vector<std::string> tail;
+    std::ifstream in(entry.path());
+    for (std::string line; std::getline(in, line);) {
+      tail.push_back(line);
+      if (tail.size() > lines) tail.erase(tail.begin());
+    }
+    out += "--- " + entry.path().filename().string() + " (last " + std::to_string(tail.size()) + " lines)\n";
+    for (const auto& l : tail) out += l + "\n";
+  }
+  return out;
+}
+
 // The runner names each part that exited 0 after its SIGTERM.
 void expect_stopped_cleanly(const std::string& out, std::initializer_list<const char*> parts) {
   for (const char* part : parts)
@@ -49,7 +69,8 @@ class ScenarioTest : public ::testing::Test {
  protected:
   void SetUp() override {
     vdt::testing::clean_shared_memory(vdt::testing::test_domain_id());
-    dir_ = fs::temp_directory_path() / ("vdt_scenario_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() / ("vdt_scenario_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const std::string data = std::string(VDT_BINARY_DIR) + "/data/";
@@ -60,7 +81,13 @@ class ScenarioTest : public ::testing::Test {
     copy_config(dir_, "d2p-gateway.yaml", {});
     copy_config(dir_, "recorder.yaml", {});
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  // A failed run keeps its directory (every part's log, the recording) for a look afterwards.
+  void TearDown() override {
+    if (HasFailure())
+      std::cout << "kept for inspection: " << dir_.string() << "\n";
+    else
+      fs::remove_all(dir_);
+  }
 
   fs::path write_scenario(const std::string& steps, const std::string& extra = "") {
     const auto p = dir_ / "scenario.yaml";
@@ -78,7 +105,7 @@ class ScenarioTest : public ::testing::Test {
     r = vdt::testing::run_program(program_path("vdt-scenario"),
                                   {"--config", scenario.string(), "--output-dir", (dir_ / "run").string()},
                                   std::chrono::seconds(200));
-    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err << (r.exit_code == 0 ? "" : log_tails(dir_ / "run"));
     return nlohmann::json::parse(read_text(dir_ / "run" / "scenario_summary.json"));
   }
 

@@ -88,13 +88,21 @@ fs::path Runner::gateway_config_for(int port) {
   return out;
 }
 
-bool Runner::healthy(const std::vector<std::pair<std::string, pid_t>>& services) {
+std::string Runner::not_running(const std::vector<std::pair<std::string, pid_t>>& services) {
   std::lock_guard lock(obs_.mutex);
+  std::string missing;
   for (const auto& [name, pid] : services) {
     auto it = obs_.health.find(name);
-    if (it == obs_.health.end() || it->second.first != pid || it->second.second != msg::SERVICE_STATE_RUNNING) return false;
+    std::string state;
+    if (it == obs_.health.end() || it->second.first != pid)
+      state = "never heard on the bus";
+    else if (it->second.second != msg::SERVICE_STATE_RUNNING)
+      state = std::string(msg::reflect::enum_name(it->second.second));
+    else
+      continue;
+    missing += (missing.empty() ? "" : ", ") + name + " (pid " + std::to_string(pid) + ") " + state;
   }
-  return true;
+  return missing;
 }
 
 msg::EngagementState Runner::engagement() {
@@ -169,7 +177,12 @@ bool Runner::engage_aircraft(double timeout_s) {
       std::this_thread::sleep_for(20ms);
     }
   }
-  failures_.push_back("the aircraft was not engaged within " + number(timeout_s) + " s");
+  // What a look at the bus needs first: did the ENGAGE have a gateway to go to, and where did it stop.
+  failures_.push_back("the aircraft was not engaged within " + number(timeout_s) + " s (ENGAGE sent " +
+                      std::to_string(engage_sequence_) + " time(s) in the run, " +
+                      std::to_string(engage_writer_->matched_readers()) +
+                      " engagement-command reader(s) matched, gateway " +
+                      std::string(msg::reflect::enum_name(engagement())) + ")");
   return false;
 }
 
@@ -284,14 +297,16 @@ int Runner::run() {
   const std::vector<std::pair<std::string, pid_t>> services{
       {"aerodb-service", aerodb.pid()}, {"flight-dynamics", fd.pid()}, {"d2p-gateway", gw.pid()}, {"recorder", rec.pid()}};
 
-  const bool ready =
-      wait_until([&] { return healthy(services); }, cfg_.health_timeout_s, "every service to report RUNNING") &&
-      wait_until(
-          [&] {
-            std::lock_guard lock(obs_.mutex);
-            return obs_.have_twin && obs_.have_link && obs_.link.link_up();
-          },
-          cfg_.health_timeout_s, "the twin state and the aircraft link");
+  bool ready = wait_until([&] { return not_running(services).empty(); }, cfg_.health_timeout_s,
+                          "every service to report RUNNING");
+  if (!ready && !failures_.empty())
+    if (const auto missing = not_running(services); !missing.empty()) failures_.back() += ": " + missing;
+  ready = ready && wait_until(
+                       [&] {
+                         std::lock_guard lock(obs_.mutex);
+                         return obs_.have_twin && obs_.have_link && obs_.link.link_up();
+                       },
+                       cfg_.health_timeout_s, "the twin state and the aircraft link");
   if (ready) {
     say("all parts healthy; engaging");
     if (engage_aircraft(cfg_.engage_timeout_s)) {

@@ -20,6 +20,7 @@
 #include "link_relay.hpp"
 #include "metrics.hpp"
 #include "scenario_config.hpp"
+#include "text.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/runtime/health.hpp"
 #include "vdt/runtime/service.hpp"
@@ -58,7 +59,8 @@ class Runner {
   bool wait_until(Pred pred, double timeout_s, const std::string& what);
   int start_vehicle_sim();
   std::filesystem::path gateway_config_for(int port);
-  bool healthy(const std::vector<std::pair<std::string, pid_t>>& services);
+  // Each of `services` (name, pid) that has not reported RUNNING, with what it did report: empty when all have.
+  std::string not_running(const std::vector<std::pair<std::string, pid_t>>& services);
   msg::EngagementState engagement();
   void on_link_status(const msg::LinkStatus& l);
   void progress(const std::string& step, double t);
@@ -109,7 +111,7 @@ bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what) {
       return false;
     }
     if (std::chrono::steady_clock::now() > end) {
-      failures_.push_back("timed out after " + std::to_string(timeout_s) + " s waiting for " + what);
+      failures_.push_back("timed out after " + number(timeout_s) + " s waiting for " + what);
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

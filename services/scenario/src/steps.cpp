@@ -157,14 +157,20 @@ std::optional<GatewayRestart> Runner::restart_gateway(const std::string& step) {
   const std::vector<std::pair<std::string, pid_t>> service{{"d2p-gateway", gw.pid()}};
   const bool up = wait_until(
       [&] {
-        const bool running = healthy(service);
+        const bool running = not_running(service).empty();
         if (running && !r.running_ns) r.running_ns = wall_clock_ns();
         std::lock_guard lock(obs_.mutex);
-        if (running && obs_.have_link && obs_.link.link_up() && !r.link_up_ns) r.link_up_ns = wall_clock_ns();
+        // The killed gateway's last LinkStatus said link up too: only one stamped after the restart counts.
+        const bool heard = obs_.have_link && obs_.link.stamp_ns() > r.started_ns && obs_.link.link_up();
+        if (running && heard && !r.link_up_ns) r.link_up_ns = wall_clock_ns();
         return r.link_up_ns.has_value();
       },
       cfg_.health_timeout_s, "the restarted d2p-gateway to report RUNNING and hear the aircraft (step " + step + ")");
-  if (!up) return std::nullopt;
+  if (!up) {
+    if (const auto missing = not_running(service); !missing.empty() && !failures_.empty())
+      failures_.back() += ": " + missing;
+    return std::nullopt;
+  }
   say("d2p-gateway restarted (pid " + std::to_string(gw.pid()) + "); it must wait for ENGAGE");
   if (!pause(bounds_.heartbeat_period_s + bounds_.margin_s + 1.0, step)) return std::nullopt;
   return r;

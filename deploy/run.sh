@@ -29,6 +29,13 @@ fi
 "$root/deploy/build.sh"
 
 export VDT_DOMAIN_ID="${VDT_DOMAIN_ID:-0}"
+# The bus asks for 4 MiB UDP socket buffers (config/dds/profiles.xml); the kernel gives no more than these.
+for key in rmem_max wmem_max; do
+  have="$(cat /proc/sys/net/core/$key 2>/dev/null || echo 0)"
+  if [ "$have" -lt 4194304 ]; then
+    echo "run: net.core.$key is $have; many vehicles on one bus need 4194304 (sysctl -w net.core.$key=4194304)" >&2
+  fi
+done
 if [ -z "$launch" ]; then
   # The scenario starts, watches and stops every part itself; its exit status is the job's.
   cd "$root"

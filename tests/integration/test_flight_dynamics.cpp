@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
@@ -231,6 +232,26 @@ TEST_F(FlightDynamics, FliesEachOfSeveralVehiclesOnlyFromItsOwnCommands) {
   const auto other = *last_of("kp2-t");
   EXPECT_FALSE(other.armed()) << "the other twin was not commanded";
   EXPECT_NEAR(other.position_ned_m().z(), 0.0, 0.3);
+  fd.signal(SIGTERM);
+  EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
+}
+
+// A test team kills processes on purpose and starts them again. A subscriber killed with SIGKILL while the twin
+// streams at 100 Hz, started again, must hear the twin again, every time. (Over Fast DDS 2.9's shared-memory
+// transport it did not: after a few such kills new subscribers stayed deaf for good, which is why the default
+// profile is UDP on loopback only; docs/ARCHITECTURE.md.)
+TEST_F(FlightDynamics, ASubscriberKilledAndStartedAgainHearsTheTwinEveryTime) {
+  vdt::testing::ChildProcess fd(vdt::testing::program_path("flight-dynamics"), {"--config", write_config().string()});
+  ASSERT_TRUE(eventually([&] { return last_of("kp2-t").has_value(); }, 20s)) << fd.stderr_text();
+  for (int i = 1; i <= 10; ++i) {
+    vdt::testing::ChildProcess echo(vdt::testing::program_path("vdt"), {"echo", "vdt/twin/vehicle_state"});
+    // Discovery plus the first sample take well under a second here; 3 s is a stall, not a slow start.
+    ASSERT_TRUE(echo.wait_for_output("kp2-t", 3s))
+        << "subscriber " << i << " heard nothing in 3 s\n" << echo.stderr_text();
+    std::this_thread::sleep_for(1s);  // killed in the middle of the stream, not after its first sample
+    echo.signal(SIGKILL);
+    ASSERT_TRUE(echo.wait(5s).has_value());
+  }
   fd.signal(SIGTERM);
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
 }

@@ -138,17 +138,36 @@ class LocatorCollector : public eprosima::fastdds::dds::DomainParticipantListene
 };
 }  // namespace
 
-TEST_F(BusTest, DefaultProfileAnnouncesOnlyLoopbackAndSharedMemory) {
+// The locators a participant of `profile` announces, as another participant of that profile sees them.
+std::vector<eprosima::fastrtps::rtps::Locator_t> announced(const std::string& profile) {
   LocatorCollector collector;
   auto o = options("observer");
+  o.profile = profile;
   o.listener = &collector;
   bus::Participant observer(o);
-  bus::Participant other(options("announcer"));
-  ASSERT_TRUE(eventually([&] { std::lock_guard lock(collector.mutex); return collector.seen > 0; }, 5s));
+  auto a = options("announcer");
+  a.profile = profile;
+  bus::Participant other(a);
+  EXPECT_TRUE(eventually([&] { std::lock_guard lock(collector.mutex); return collector.seen > 0; }, 5s));
+  observer.dds().set_listener(nullptr);
   std::lock_guard lock(collector.mutex);
-  ASSERT_FALSE(collector.locators.empty());
+  return collector.locators;
+}
+
+// UDP on 127.0.0.1 and nothing else: no other interface, no multicast, and no shared memory (a SIGKILLed
+// process can leave Fast DDS 2.9's SHM ports deaf for the processes started after it; profiles.xml).
+TEST_F(BusTest, DefaultProfileAnnouncesOnlyLoopbackUdp) {
+  const auto locators = announced(std::string(bus::kDefaultProfile));
+  ASSERT_FALSE(locators.empty());
+  for (const auto& l : locators) {
+    ASSERT_EQ(l.kind, LOCATOR_KIND_UDPv4) << "unexpected locator kind " << l.kind;
+    EXPECT_EQ(l.address[12], 127) << "a locator off this host: " << l;
+  }
+}
+
+TEST_F(BusTest, SharedMemoryProfileAddsSharedMemoryAndStaysOnThisHost) {
   bool has_shm = false;
-  for (const auto& l : collector.locators) {
+  for (const auto& l : announced("vdt.localhost.shm")) {
     if (l.kind == LOCATOR_KIND_SHM) {
       has_shm = true;
       continue;
@@ -156,8 +175,7 @@ TEST_F(BusTest, DefaultProfileAnnouncesOnlyLoopbackAndSharedMemory) {
     ASSERT_EQ(l.kind, LOCATOR_KIND_UDPv4) << "unexpected locator kind " << l.kind;
     EXPECT_EQ(l.address[12], 127) << "a locator off this host: " << l;
   }
-  EXPECT_TRUE(has_shm) << "same-host data should go over shared memory";
-  observer.dds().set_listener(nullptr);
+  EXPECT_TRUE(has_shm) << "vdt.localhost.shm should announce shared memory";
 }
 
 TEST_F(BusTest, ManyParticipantsOnOneHostDiscoverEachOther) {

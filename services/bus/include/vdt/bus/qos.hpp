@@ -24,7 +24,7 @@ struct QosSpec {
 // Fleet sizing for keyed topics: Fast DDS keeps only 10 instances by default and drops the rest silently.
 inline constexpr int32_t kMaxInstances = 4096;
 
-// Streams of state at tens to hundreds of hertz. Reliable on this host (shared memory); the writer never blocks
+// Streams of state at tens to hundreds of hertz. Reliable on this host (loopback UDP); the writer never blocks
 // on a slow reader because history is keep-last.
 inline constexpr QosSpec kStreamQos{"stream", Reliability::Reliable, Durability::Volatile, 8,
                                     std::chrono::milliseconds(1000)};

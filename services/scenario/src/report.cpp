@@ -3,12 +3,20 @@
 #include <fstream>
 
 #include "runner.hpp"
+#include "text.hpp"
 
 namespace vdt::scenario {
 namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+
+// A measured value for the Markdown summary: decimals fixed for a reader, "n/a" where nothing was measured.
+std::string shown(const nlohmann::json& v, int digits = 3) {
+  if (v.is_number_float()) return fixed(v.get<double>(), digits);
+  if (v.is_null()) return "n/a";
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
 }  // namespace
 
 void Runner::write_report(const nlohmann::json& measured) {
@@ -42,24 +50,25 @@ void Runner::write_report(const nlohmann::json& measured) {
   const auto& lat = m["twin_to_setpoint_latency_ms"];
   md << "# Tele-operation scenario: " << cfg_.vehicle_id << "\n\n"
      << "| measure | value |\n|---|---|\n"
-     << "| engaged | " << m["engaged_window_s"] << " s in " << m["engaged_windows"] << " window(s) |\n"
-     << "| setpoints | " << m["setpoints"] << " |\n"
-     << "| setpoint rate (mean / lowest second / highest second) | " << m["setpoint_rate_hz"] << " / "
-     << m["setpoint_rate_min_1s_hz"] << " / " << m["setpoint_rate_max_1s_hz"] << " Hz |\n"
-     << "| twin stamp -> setpoint latency p50 / p95 / p99 / max | " << lat["p50"] << " / " << lat["p95"] << " / "
-     << lat["p99"] << " / " << lat["max"] << " ms |\n"
-     << "| position sync error RMS / max | " << m["sync_position_error_m"]["rms"] << " / "
-     << m["sync_position_error_m"]["max"] << " m |\n"
-     << "| velocity sync error RMS / max | " << m["sync_velocity_error_mps"]["rms"] << " / "
-     << m["sync_velocity_error_mps"]["max"] << " m/s |\n"
-     << "| aircraft response lag behind the twin (best velocity alignment) | " << m["aircraft_response_lag_s"]
-     << " s, velocity error RMS there " << m["sync_velocity_error_at_lag_mps"] << " m/s |\n"
-     << "| aligned samples | " << m["sync_samples"] << " |\n\n";
+     << "| engaged | " << shown(m["engaged_window_s"], 1) << " s in " << shown(m["engaged_windows"]) << " window(s) |\n"
+     << "| setpoints | " << shown(m["setpoints"]) << " |\n"
+     << "| setpoint rate (mean / lowest second / highest second) | " << shown(m["setpoint_rate_hz"], 2) << " / "
+     << shown(m["setpoint_rate_min_1s_hz"], 0) << " / " << shown(m["setpoint_rate_max_1s_hz"], 0) << " Hz |\n"
+     << "| twin stamp -> setpoint latency p50 / p95 / p99 / max | " << shown(lat["p50"], 2) << " / "
+     << shown(lat["p95"], 2) << " / " << shown(lat["p99"], 2) << " / " << shown(lat["max"], 2) << " ms |\n"
+     << "| position sync error RMS / max | " << shown(m["sync_position_error_m"]["rms"], 2) << " / "
+     << shown(m["sync_position_error_m"]["max"], 2) << " m |\n"
+     << "| velocity sync error RMS / max | " << shown(m["sync_velocity_error_mps"]["rms"], 2) << " / "
+     << shown(m["sync_velocity_error_mps"]["max"], 2) << " m/s |\n"
+     << "| aircraft response lag behind the twin (best velocity alignment) | "
+     << shown(m["aircraft_response_lag_s"], 2) << " s, velocity error RMS there "
+     << shown(m["sync_velocity_error_at_lag_mps"], 2) << " m/s |\n"
+     << "| aligned samples | " << shown(m["sync_samples"]) << " |\n\n";
   for (const auto& f : faults_) {
     md << "## Fault `" << f["step"].get<std::string>() << "` (" << f["fault"].get<std::string>() << ")\n\n"
        << "| measure | value |\n|---|---|\n";
     for (const auto& [k, v] : f.items())
-      if (k != "step" && k != "fault") md << "| " << k << " | " << v << " |\n";
+      if (k != "step" && k != "fault") md << "| " << k << " | " << shown(v) << " |\n";
     md << "\n";
   }
   md << "Plots (twin against aircraft): " << (run_dir_ / "report").string() << "\n\n"

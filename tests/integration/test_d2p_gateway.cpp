@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "vdt/bus/reader.hpp"
@@ -157,6 +158,7 @@ class TwinPublisher {
   void set_velocity(double vn) { vn_ = vn; }
   void stop_publishing() { live_ = false; }
   std::int64_t last_stamp() const { return last_stamp_.load(); }
+  size_t matched_readers() const { return writer_.matched_readers(); }
 
  private:
   void loop(std::stop_token stop) {
@@ -257,7 +259,21 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
   vdt::testing::ChildProcess gateway(vdt::testing::program_path("d2p-gateway"), {"--config", (dir / "d2p.yaml").string()});
 
   // 1. Engagement in PX4's order.
-  ASSERT_TRUE(eventually([&] { return px4.armed(); }, 30s)) << gateway.stderr_text();
+  ASSERT_TRUE(eventually([&] { return px4.armed(); }, 30s))
+      << gateway.stderr_text() << "\n" << [&] {
+           // Which side of the gateway went quiet: the aircraft link, the bus into it, or the bus out of it.
+           std::lock_guard lock(m);
+           std::ostringstream why;
+           why << "datagrams from the gateway at the aircraft: " << px4.log().size()
+               << "; LinkStatus samples from the gateway: " << statuses.size();
+           if (!statuses.empty())
+             why << " (last: link_up " << statuses.back().link_up() << ", engagement "
+                 << msg::reflect::enum_name(statuses.back().engagement()) << ", twin age "
+                 << statuses.back().twin_state_age_s() << " s)";
+           why << "; twin readers matched: " << twin.matched_readers()
+               << "; health readers matched: " << health.matched_readers();
+           return why.str();
+         }();
   {
     const auto log = px4.log();
     const long mode = index_of_first(log, mav::MavCmd::do_set_mode);

@@ -1,12 +1,12 @@
 #include "faults.hpp"
 
-#include "text.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <optional>
 #include <set>
+
+#include "text.hpp"
 
 namespace vdt::scenario {
 namespace {

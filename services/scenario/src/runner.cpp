@@ -178,8 +178,8 @@ bool Runner::engage_aircraft(double timeout_s) {
     }
   }
   // What a look at the bus needs first: did the ENGAGE have a gateway to go to, and where did it stop.
-  failures_.push_back("the aircraft was not engaged within " + number(timeout_s) + " s (ENGAGE sent " +
-                      std::to_string(engage_sequence_) + " time(s) in the run, " +
+  failures_.push_back("the aircraft was not engaged within " + number(timeout_s) + " s (" +
+                      std::to_string(engage_sequence_) + " engagement command(s) sent in the run, " +
                       std::to_string(engage_writer_->matched_readers()) +
                       " engagement-command reader(s) matched, gateway " +
                       std::string(msg::reflect::enum_name(engagement())) + ")");

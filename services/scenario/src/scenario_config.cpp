@@ -1,7 +1,8 @@
 #include "scenario_config.hpp"
 
+#include <stdexcept>
+
 #include "loss_process.hpp"
-#include "text.hpp"
 
 namespace vdt::scenario {
 
@@ -68,11 +69,11 @@ ScenarioConfig read_scenario(const config::Node& root) {
       st.loss_ratio = e.get_in("loss_ratio", 0.0, 0.95, 0.0);
       if (e.find("burst_length")) {
         st.burst_length = e.get_in("burst_length", 1.0, 10000.0);
-        const double independent = LossProcess::independent_burst_length(st.loss_ratio);
-        if (*st.burst_length < independent * (1.0 - 1e-9))
-          e.child("burst_length")
-              .fail("at least 1 / (1 - loss_ratio) = " + number(independent) +
-                    " datagrams: independent losses already give runs that long");
+        try {
+          (void)LossProcess(st.loss_ratio, st.burst_length);  // the model's own rule, reported at the key
+        } catch (const std::invalid_argument& why) {
+          e.child("burst_length").fail(why.what());
+        }
       }
       st.delay_s = e.get_in("delay_s", 0.0, 2.0, 0.0);
       st.jitter_s = e.get_in("jitter_s", 0.0, 2.0, 0.0);

@@ -298,9 +298,7 @@ int Runner::run() {
       {"aerodb-service", aerodb.pid()}, {"flight-dynamics", fd.pid()}, {"d2p-gateway", gw.pid()}, {"recorder", rec.pid()}};
 
   bool ready = wait_until([&] { return not_running(services).empty(); }, cfg_.health_timeout_s,
-                          "every service to report RUNNING");
-  if (!ready && !failures_.empty())
-    if (const auto missing = not_running(services); !missing.empty()) failures_.back() += ": " + missing;
+                          "every service to report RUNNING", [&] { return not_running(services); });
   ready = ready && wait_until(
                        [&] {
                          std::lock_guard lock(obs_.mutex);

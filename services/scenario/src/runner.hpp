@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -55,8 +56,10 @@ class Runner {
   Child& start(const std::string& program, std::vector<std::string> args);
   Child* child(const std::string& name);  // the newest of that name (a restarted part replaces the killed one)
   bool all_alive();
+  // `why_not`, if given, says on a timeout what was still missing.
   template <class Pred>
-  bool wait_until(Pred pred, double timeout_s, const std::string& what);
+  bool wait_until(Pred pred, double timeout_s, const std::string& what,
+                  const std::function<std::string()>& why_not = {});
   int start_vehicle_sim();
   std::filesystem::path gateway_config_for(int port);
   // Each of `services` (name, pid) that has not reported RUNNING, with what it did report: empty when all have.
@@ -102,7 +105,8 @@ class Runner {
 
 // Polls `pred` every 20 ms; false (with the failure named) if a part died, a signal came or time ran out.
 template <class Pred>
-bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what) {
+bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what,
+                        const std::function<std::string()>& why_not) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!pred()) {
     if (!all_alive()) return false;
@@ -111,7 +115,9 @@ bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what) {
       return false;
     }
     if (std::chrono::steady_clock::now() > end) {
-      failures_.push_back("timed out after " + number(timeout_s) + " s waiting for " + what);
+      const std::string missing = why_not ? why_not() : std::string();
+      failures_.push_back("timed out after " + number(timeout_s) + " s waiting for " + what +
+                          (missing.empty() ? "" : ": " + missing));
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -165,12 +165,9 @@ std::optional<GatewayRestart> Runner::restart_gateway(const std::string& step) {
         if (running && heard && !r.link_up_ns) r.link_up_ns = wall_clock_ns();
         return r.link_up_ns.has_value();
       },
-      cfg_.health_timeout_s, "the restarted d2p-gateway to report RUNNING and hear the aircraft (step " + step + ")");
-  if (!up) {
-    if (const auto missing = not_running(service); !missing.empty() && !failures_.empty())
-      failures_.back() += ": " + missing;
-    return std::nullopt;
-  }
+      cfg_.health_timeout_s, "the restarted d2p-gateway to report RUNNING and hear the aircraft (step " + step + ")",
+      [&] { return not_running(service); });
+  if (!up) return std::nullopt;
   say("d2p-gateway restarted (pid " + std::to_string(gw.pid()) + "); it must wait for ENGAGE");
   if (!pause(bounds_.heartbeat_period_s + bounds_.margin_s + 1.0, step)) return std::nullopt;
   return r;

@@ -54,7 +54,7 @@ AileronMix AileronMixer::mix(double aileron) const {
   AileronMix m;
   m.achieved_rad = std::clamp(aileron, -limit_, limit_);
   m.saturated = m.achieved_rad != aileron;
-  m.surfaces = {m.achieved_rad, -m.achieved_rad};
+  m.surfaces = {-m.achieved_rad, m.achieved_rad};  // {left, right}: delta_a > 0 puts the right TE down
   return m;
 }
 

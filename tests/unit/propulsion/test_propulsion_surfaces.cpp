@@ -83,9 +83,9 @@ TEST(PropulsionRuddervator, AsymmetricRangeUsesTheNearerStop) {
 
 TEST(PropulsionAilerons, AntisymmetricWithSymmetricSaturation) {
   const AileronMixer mixer({-20.0 * kDeg, 25.0 * kDeg});
-  const AileronMix m = mixer.mix(10.0 * kDeg);  // right-wing-down roll: left TE down
-  EXPECT_NEAR(m.surfaces.left_rad, 10.0 * kDeg, 1e-15);
-  EXPECT_NEAR(m.surfaces.right_rad, -10.0 * kDeg, 1e-15);
+  const AileronMix m = mixer.mix(10.0 * kDeg);  // left-wing-down roll: right TE down, left TE up
+  EXPECT_NEAR(m.surfaces.left_rad, -10.0 * kDeg, 1e-15);
+  EXPECT_NEAR(m.surfaces.right_rad, 10.0 * kDeg, 1e-15);
   EXPECT_NEAR(mixer.unmix(m.surfaces), 10.0 * kDeg, 1e-15);
   const AileronMix s = mixer.mix(23.0 * kDeg);
   EXPECT_TRUE(s.saturated);

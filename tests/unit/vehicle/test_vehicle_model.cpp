@@ -11,6 +11,7 @@
 #include "vdt/vehicle/errors.hpp"
 #include "vdt/vehicle/kp2_model.hpp"
 #include "vdt/vehicle/simulator.hpp"
+#include "vdt/vehicle/state_layout.hpp"
 
 namespace {
 
@@ -200,3 +201,58 @@ TEST(VehicleModel, Rk4AndCvodeAgreeOnAShortFlight) {
 }
 
 }  // namespace
+
+// The roll a deflection makes follows from where the two reported surfaces are, by lift alone: a trailing edge
+// down adds lift on its wing. With the left wing at y < 0 and the right at y > 0 (FRD), lift increments dL
+// give a rolling moment Mx = sum(-y dL) ~ (dL_left - dL_right), so its sign is that of (left - right) surface
+// position. The model (mixer, servos, AeroDB) must agree with that, and a positive equivalent aileron must be
+// the right surface's trailing edge down (docs/AERODB.md, VehicleState.actuators.aileron_rad).
+TEST(VehicleModel, AileronRollFollowsTheReportedSurfacesByLiftAlone) {
+  Kp2Model model(vehicle::Kp2Parameters{}, db());
+  dynamics::RigidBodyState body;
+  body.position_ned.z() = -100.0;
+  body.velocity_body.x() = 20.0;
+  const State level = model.make_state(body, 0.8, 0.0);
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const int left = vehicle::layout::surface(propulsion::ControlSurfaceSystem::kAileronLeft);
+  const int right = vehicle::layout::surface(propulsion::ControlSurfaceSystem::kAileronRight);
+  auto roll_moment_after = [&](double aileron_rad, State& x) {
+    vehicle::Kp2Inputs in;
+    in.throttle = {0.0, 0.0, 0.0, 0.0};
+    in.tilt_rad = {0.0, 0.0};
+    in.aileron_rad = aileron_rad;
+    x = level;
+    vehicle::Kp2Outputs out;
+    // Let the servos reach the command, body frozen: only the surface states are advanced.
+    for (int k = 0; k < 2000; ++k) {
+      const State xdot = derivative(model, x, in, out);
+      for (int i = 0; i < propulsion::ControlSurfaceSystem::kStates; ++i) {
+        x[vehicle::layout::kSurfaces + i] += 1e-3 * xdot[vehicle::layout::kSurfaces + i];
+      }
+    }
+    derivative(model, x, in, out);
+    return out;
+  };
+  State x0, x;
+  const vehicle::Kp2Outputs neutral = roll_moment_after(0.0, x0);
+  for (double command_deg : {5.0, -5.0}) {
+    const vehicle::Kp2Outputs out = roll_moment_after(command_deg * kDeg, x);
+    const double left_te_down = x[left], right_te_down = x[right];
+    ASSERT_NEAR(std::fabs(left_te_down), 5.0 * kDeg, 1e-3) << command_deg;
+    ASSERT_NEAR(left_te_down, -right_te_down, 1e-9) << command_deg;
+    const double by_lift = left_te_down - right_te_down;  // > 0: right wing down (positive roll)
+    const double d_cl = out.coefficients.Cl - neutral.coefficients.Cl;
+    const double d_mx = out.aero_moment_body.x() - neutral.aero_moment_body.x();
+    EXPECT_GT(d_cl * by_lift, 0.0) << command_deg << " deg: dCl " << d_cl << ", left " << left_te_down
+                                   << ", right " << right_te_down;
+    EXPECT_GT(d_mx * by_lift, 0.0) << command_deg;
+    EXPECT_GT(std::fabs(d_cl), 0.005) << command_deg;  // a real moment, not noise (-0.0146 at 20 m/s, 5 deg)
+    // The equivalent the model reports is docs/AERODB.md's (right - left) / 2, which is the command.
+    EXPECT_NEAR(out.surfaces.equivalent.aileron_rad, 0.5 * (right_te_down - left_te_down), 1e-12);
+    EXPECT_NEAR(out.surfaces.equivalent.aileron_rad, command_deg * kDeg, 1e-3);
+  }
+  // +5 deg: right trailing edge down, left wing down (Cl < 0), as the VehicleState field documents.
+  roll_moment_after(5.0 * kDeg, x);
+  EXPECT_GT(x[right], 0.0);
+  EXPECT_LT(x[left], 0.0);
+}

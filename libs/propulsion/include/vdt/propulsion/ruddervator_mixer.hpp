@@ -6,8 +6,11 @@
 //   elevator  delta_e > 0: both ruddervators TE down -> nose-down pitching moment (Cm_de < 0)
 //   rudder    delta_r > 0: nose-left yawing moment (Cn_dr < 0); on an upright V the left
 //                          ruddervator goes TE down and the right TE up (rudder_sign = +1)
-//   aileron   delta_a > 0: left aileron TE down, right TE up -> right-wing-down rolling moment
-//                          (Cl_da > 0, as JSBSim and PX4: positive roll command, positive delta_a)
+//   aileron   delta_a > 0: right aileron TE down, left TE up -> left-wing-down rolling moment
+//                          (Cl_da < 0): delta_a = (right - left) / 2, docs/AERODB.md's definition and
+//                          VehicleState.actuators.aileron_rad's. This mixer is the one place that maps the
+//                          equivalent onto the two surfaces; the AeroDB, the controller (cl_delta_a < 0) and
+//                          the bus all use the equivalent as defined here.
 
 namespace vdt::propulsion {
 
@@ -66,7 +69,7 @@ class AileronMixer {
  public:
   explicit AileronMixer(const SurfaceRange& range);
   AileronMix mix(double aileron_rad) const;
-  double unmix(const AileronPair& surfaces) const { return 0.5 * (surfaces.left_rad - surfaces.right_rad); }
+  double unmix(const AileronPair& surfaces) const { return 0.5 * (surfaces.right_rad - surfaces.left_rad); }
 
  private:
   double limit_;

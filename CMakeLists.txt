@@ -33,3 +33,5 @@ endif()
 if(VDT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# cmake --install: programs, configs, data, DDS profiles, launch files, systemd units (docs/DEPLOYMENT.md).
+include(VdtInstall)

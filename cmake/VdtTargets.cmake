@@ -1,4 +1,5 @@
 # One place for the compile settings every AAM-VDT target shares.
+include(GNUInstallDirs)
 
 function(vdt_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
@@ -29,6 +30,8 @@ function(vdt_add_executable name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   vdt_target_defaults(${name})
+  # cmake --install: every program in bin/ (OPTIONAL: a program not built is skipped, see VdtInstall.cmake).
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 endfunction()
 
 # vdt_add_test(name SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s]): a GoogleTest binary run by CTest.

@@ -6,3 +6,7 @@ if(VDT_WITH_BUS)
 endif()
 add_subdirectory(fuzz)
 add_subdirectory(interop)
+if(VDT_WITH_BUS)
+  add_subdirectory(netns)     # network namespaces (root): the multi-host deployment, faults on the bus
+  add_subdirectory(security)  # DDS Security: PKI, governance, permissions, intruders
+endif()

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "vdt/app/program.hpp"
+#include "vdt/runtime/systemd_notify.hpp"
 
 namespace vdt::runtime {
 
@@ -68,10 +69,15 @@ void HealthPublisher::publish_locked() {
 }
 
 void HealthPublisher::loop(std::stop_token stop) {
+  const bool watchdog = systemd_watchdog_interval().has_value();
   std::unique_lock lock(mutex_);
   while (!stop.stop_requested()) {
     cv_.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; });
-    if (!stop.stop_requested()) publish_locked();
+    if (!stop.stop_requested()) {
+      publish_locked();
+      // systemd's watchdog (WatchdogSec= of at least 3 s) is fed by the loop that keeps the health alive.
+      if (watchdog) systemd_notify("WATCHDOG=1");
+    }
   }
 }
 

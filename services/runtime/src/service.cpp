@@ -4,6 +4,7 @@
 
 #include "vdt/app/program.hpp"
 #include "vdt/runtime/health.hpp"
+#include "vdt/runtime/systemd_notify.hpp"
 
 namespace vdt::runtime {
 
@@ -68,7 +69,9 @@ int run_service(int argc, char** argv, const ServiceDefinition& service) {
                                {"version", std::string(app::version())}});
     ServiceContext ctx(log, stop, participant, health, events);
     health.set(msg::SERVICE_STATE_RUNNING, "");
+    systemd_notify("READY=1");  // Type=notify units count as started from here
     const int rc = service.run(ctx);
+    systemd_notify("STOPPING=1");
     log.info("service.stop", {{"exit_code", rc}, {"signal", stop.signal_number()}});
     return rc;
   });

@@ -1,0 +1,69 @@
+// The services on four hosts (network namespaces on one bridge, addresses only inside them), run from an
+// installation by vdt-launch with the installed launch files: twin (flight-dynamics, aerodb-service, recorder),
+// gateway (d2p-gateway with vehicle-sim as the aircraft), operator (commands by `vdt pub`), observer (`vdt`).
+// The square is flown across them, on the LAN profile and on the Discovery Server profile, and judged from the
+// observer host.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "flight.hpp"
+#include "vdt/faults/command.hpp"
+
+namespace vdt::netns_test {
+namespace {
+
+class Multihost : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Multihost, FliesTheSquareAcrossFourHosts) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root (network namespaces)";
+  const std::string mode = GetParam();
+  const fs::path base = fs::path(VDT_BINARY_DIR) / "netns-test";
+  const fs::path prefix = base / "install";
+  ASSERT_NO_THROW(install_to(prefix));
+  ASSERT_TRUE(fs::exists(prefix / "share" / "vdt" / "hosts" / mode / "twin.yaml"));
+  const std::string lab = "vdtmh";
+  {
+    Site site(lab, base / ("multihost-" + mode), prefix, mode);
+    Observer observer(site);
+    if (mode == "ds") site.launch("operator");  // discovery server 1 (BACKUP)
+    site.launch("twin");
+    site.launch("gateway");
+    Operator op(site);
+    const auto r = fly_square(site, observer, op);
+    SCOPED_TRACE(r.log);
+    ASSERT_TRUE(r.engaged) << r.log << site.all_logs();
+    // The operator's square, flown by the aircraft behind the gateway host (3 m/s for 8 s each way).
+    EXPECT_GT(r.max_altitude_m, 4.0);
+    EXPECT_GT(r.max_north_m, 15.0);
+    EXPECT_GT(r.max_east_m, 15.0);
+    EXPECT_LT(r.end_distance_from_start_m, 8.0);
+    EXPECT_TRUE(r.landed);
+    // The gateway streamed at its 30 Hz and the aircraft kept with the twin across the hosts.
+    EXPECT_GT(r.min_setpoint_rate_hz, 25.0);
+    EXPECT_LT(r.max_sync_error_m, 4.5);
+
+    // Every service of every host is seen from the observer host.
+    auto health = observer.health();
+    std::set<std::string> services;
+    for (const auto& h : health) services.insert(h.value("service", ""));
+    for (const char* s : {"flight-dynamics", "aerodb-service", "recorder", "d2p-gateway", "vehicle-sim", "vdt-launch"})
+      EXPECT_TRUE(services.count(s)) << s << " never reported health to the observer host";
+
+    // The launchers stop their services in reverse order, cleanly.
+    const auto codes = site.stop_launchers();
+    for (const auto& [host, rc] : codes) EXPECT_EQ(rc, 0) << host << "\n" << site.log_tail(site.work_dir() / (host + "-launch.log"));
+    // The recorder on the twin host kept the flight.
+    uintmax_t recorded = 0;
+    if (fs::exists(site.work_dir() / "twin" / "recordings"))
+      for (const auto& e : fs::directory_iterator(site.work_dir() / "twin" / "recordings"))
+        if (e.path().extension() == ".mcap") recorded += e.file_size();
+    EXPECT_GT(recorded, 100'000u) << "the recorder kept " << recorded << " bytes";
+  }
+  EXPECT_TRUE(faults::namespaces_with_prefix(lab).empty()) << "namespaces left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, Multihost, ::testing::Values("lan", "ds"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+}  // namespace
+}  // namespace vdt::netns_test

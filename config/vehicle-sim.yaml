@@ -7,7 +7,11 @@ vehicle_sim:
     address: 127.0.0.1          # loopback only
     port: 14580                 # PX4 SITL's offboard/API link (instance 0); 0 = any free port (logged)
     peer_timeout_s: 5           # a silent peer is replaced by the next sender after this
-  px4:                          # PX4 parameters by name
+  gcs_link:                     # PX4 SITL's ground-station link (QGroundControl, or mavlink-router's 14550 side)
+    enabled: false              # or --gcs-port N; the GCS must send first (its 1 Hz heartbeat does)
+    address: 127.0.0.1
+    port: 18570
+  px4:                          # PX4 parameters by name (docs/VEHICLE_SIM.md lists every one with its range)
     MAV_SYS_ID: 1
     MAV_COMP_ID: 1
     COM_OF_LOSS_T: 1.0          # s without setpoints before leaving Offboard

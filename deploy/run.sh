@@ -77,10 +77,12 @@ sleep 2
 echo; echo "== topics and participants on domain $VDT_DOMAIN_ID =="
 "$build/bin/vdt" list --wait 2
 echo; echo "== service health (Ctrl-C to stop) =="
-end=$((SECONDS + duration))
-while [ "$duration" -eq 0 ] || [ $SECONDS -lt $end ]; do
-  "$build/bin/vdt" health --wait 1
-  echo
-done
+# One observer for the whole run, its table printed every second: a new participant per refresh would give
+# discovery a second each time, and running services would vanish from a refresh and come back.
+if [ "$duration" -eq 0 ]; then
+  "$build/bin/vdt" health --wait 2 --watch || true
+else
+  timeout --signal=INT "$duration" "$build/bin/vdt" health --wait 2 --watch || true
+fi
 trap - INT TERM
 stop_all

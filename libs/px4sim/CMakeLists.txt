@@ -10,5 +10,8 @@ vdt_add_library(vdt_px4sim
     src/control_autopilot.cpp
     src/telemetry.cpp
     src/sensor_noise.cpp
+    src/mission.cpp
+    src/param_protocol.cpp
+    src/mission_protocol.cpp
     src/px4_node.cpp
   DEPS vdt::control vdt::mavlink vdt::vehicle vdt::config Eigen3::Eigen)

@@ -9,7 +9,7 @@ vdt_add_test(test_runtime_processes SOURCES test_runtime_processes.cpp
 add_dependencies(test_runtime_processes runtime_probe vdt)
 
 vdt_add_test(test_aerodb_service SOURCES test_aerodb_service.cpp
-  DEPS vdt::bus vdt::aero vdt::test_support LABELS integration TIMEOUT 120)
+  DEPS vdt::bus vdt::aero vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 120)
 add_dependencies(test_aerodb_service aerodb-service kp2_aerodb)
 
 # Recorder: the DDS-free pipeline, then real recorder / vdt processes on a real bus (record, kill -9 + recover,
@@ -30,9 +30,20 @@ vdt_add_test(test_vehicle_sim SOURCES test_vehicle_sim.cpp
   DEPS vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 120)
 add_dependencies(test_vehicle_sim vehicle-sim kp2_aerodb)
 
+# A ground station (node-mavlink, tests/interop/mavlink/gcs.js) on vehicle-sim's GCS link and through
+# mavlink-router's GCS endpoint, beside an offboard client.
+if(VDT_NODE_EXECUTABLE AND VDT_NPM_EXECUTABLE)
+  vdt_add_test(test_vehicle_sim_gcs SOURCES test_vehicle_sim_gcs.cpp
+    DEPS vdt::mavlink vdt::mavlink_router vdt::px4sim vdt::test_support nlohmann_json::nlohmann_json
+    LABELS "integration;interop" TIMEOUT 300)
+  target_compile_definitions(test_vehicle_sim_gcs PRIVATE VDT_NODE_EXECUTABLE="${VDT_NODE_EXECUTABLE}")
+  add_dependencies(test_vehicle_sim_gcs vehicle-sim mavlink-router kp2_aerodb)
+  set_tests_properties(test_vehicle_sim_gcs PROPERTIES FIXTURES_REQUIRED mavlink_npm)
+endif()
+
 vdt_add_test(test_flight_dynamics SOURCES test_flight_dynamics.cpp
-  DEPS vdt::bus vdt::test_support LABELS integration TIMEOUT 180)
-add_dependencies(test_flight_dynamics flight-dynamics kp2_aerodb)
+  DEPS vdt::bus vdt::aero vdt::test_support LABELS integration TIMEOUT 240)
+add_dependencies(test_flight_dynamics flight-dynamics aerodb-service kp2_aerodb)
 
 # d2p-gateway as a real process: the test plays the twin (VehicleState 100 Hz, ServiceHealth) on its DDS domain
 # and a scripted PX4 on a loopback UDP socket whose kernel-chosen port goes into a temporary config.
@@ -47,3 +58,17 @@ vdt_add_test(test_scenario SOURCES test_scenario.cpp
 add_dependencies(test_scenario vdt-scenario kp2_aerodb)
 # Five real-time processes: run it alone so that a parallel test does not starve the twin on a 2-core machine.
 set_tests_properties(test_scenario PROPERTIES RUN_SERIAL TRUE)
+
+# surrogate-trainer as a real process: a training request over the bus, its progress seen by an observer.
+vdt_add_test(test_surrogate_trainer SOURCES test_surrogate_trainer.cpp
+  DEPS vdt::bus vdt::aero vdt::test_support LABELS integration TIMEOUT 300)
+add_dependencies(test_surrogate_trainer surrogate-trainer kp2_aerodb)
+
+# vr-renderer and console as real processes (docs/VR_CONSOLE.md): the test plays the twin on its DDS domain and
+# talks to them over real HTTP / WebSocket on 127.0.0.1 (Boost.Beast clients in web_client.hpp).
+vdt_add_test(test_vr_renderer SOURCES test_vr_renderer.cpp
+  DEPS vdt::bus vdt::render vdt::test_support Boost::headers nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+add_dependencies(test_vr_renderer vr-renderer)
+vdt_add_test(test_console SOURCES test_console.cpp
+  DEPS vdt::bus vdt::test_support Boost::headers nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+add_dependencies(test_console console)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vdt/mavlink/px4_commands.hpp"
+#include "vdt/px4sim/errors.hpp"
 
 namespace vdt::px4sim {
 
@@ -36,6 +37,24 @@ std::vector<StatusMessage> Commander::take_status() {
   return out;
 }
 
+Announcements Commander::take_announcements() {
+  Announcements a;
+  a.status.swap(status_);
+  a.reached.swap(reached_);
+  return a;
+}
+
+bool Commander::set_params(const Px4Params& p) {
+  try {
+    p.validate();
+  } catch (const Px4ParameterError&) {
+    return false;
+  }
+  p_ = p;
+  autopilot_.set_land_speed(p_.land_speed_mps);
+  return true;
+}
+
 bool Commander::stream_active(double now_s) const {
   const double gap = 1.0 / p_.offboard_min_rate_hz;
   return now_s - last_setpoint_s_ <= gap && last_setpoint_s_ - previous_setpoint_s_ <= gap;
@@ -45,7 +64,8 @@ mavlink::MavLandedState Commander::landed_state() const {
   using mavlink::MavLandedState;
   if (autopilot_.landed()) return MavLandedState::on_ground;
   if (nav_ == NavState::kTakeoff) return MavLandedState::takeoff;
-  if (nav_ == NavState::kLand || (nav_ == NavState::kReturn && return_phase_ == ReturnPhase::kLand)) {
+  if (nav_ == NavState::kLand || (nav_ == NavState::kReturn && return_phase_ == ReturnPhase::kLand) ||
+      (nav_ == NavState::kMission && mission_phase_ == MissionPhase::kLand)) {
     return MavLandedState::landing;
   }
   return MavLandedState::in_air;
@@ -80,6 +100,21 @@ MavResult Commander::handle_command(const mavlink::CommandLong& c, double now_s)
     case MavCmd::nav_land: set_nav(NavState::kLand, now_s); return MavResult::accepted;
     case MavCmd::nav_return_to_launch: set_nav(NavState::kReturn, now_s); return MavResult::accepted;
     case MavCmd::do_vtol_transition: return vtol_transition(c);
+    case MavCmd::mission_start: {
+      const float first = c.param1;
+      if (mission_.empty()) {
+        status(MavSeverity::critical, "Mission start denied: no mission");
+        return MavResult::temporarily_rejected;
+      }
+      if (first != std::floor(first) || first < 0.0F || first >= static_cast<float>(mission_.size())) {
+        return MavResult::denied;
+      }
+      mission_seq_ = static_cast<std::uint16_t>(first);
+      mission_started_ = false;
+      failsafe_ = false;
+      set_nav(NavState::kMission, now_s);
+      return MavResult::accepted;
+    }
     default: return MavResult::unsupported;
   }
 }
@@ -142,6 +177,10 @@ MavResult Commander::set_mode(const mavlink::CommandLong& c, double now_s) {
   }
   if (*target == NavState::kOffboard && !stream_active(now_s)) {
     status(MavSeverity::critical, "Switching to Offboard is currently not possible: no offboard signal");
+    return MavResult::temporarily_rejected;
+  }
+  if (*target == NavState::kMission && mission_.empty()) {
+    status(MavSeverity::critical, "Switching to Mission is currently not possible: no mission");
     return MavResult::temporarily_rejected;
   }
   if (*target == NavState::kTakeoff) takeoff_altitude_m_ = p_.takeoff_altitude_m;
@@ -207,6 +246,7 @@ void Commander::apply_nav() {
     case NavState::kTakeoff:
       autopilot_.takeoff(takeoff_altitude_m_ > 0.0 ? takeoff_altitude_m_ : p_.takeoff_altitude_m);
       break;
+    case NavState::kMission: start_mission_item(); break;
     case NavState::kReturn: {
       const Eigen::Vector3d p = state_.position_ned;
       const double z = std::min(p.z(), home_.z() - p_.rtl_altitude_m);
@@ -225,6 +265,7 @@ void Commander::sequence_modes() {
     status(MavSeverity::info, "Takeoff complete, Mode: Hold");
     autopilot_.hold();
   }
+  if (nav_ == NavState::kMission) sequence_mission();
   if (nav_ == NavState::kReturn && !autopilot_.landed()) {
     const double return_z = std::min(home_.z() - p_.rtl_altitude_m, p.z());
     if (return_phase_ == ReturnPhase::kClimb && p.z() <= home_.z() - p_.rtl_altitude_m + kTakeoffAcceptance) {
@@ -239,6 +280,7 @@ void Commander::sequence_modes() {
 }
 
 vehicle::Kp2Inputs Commander::update(const control::VehicleState& s, double dt, double now_s) {
+  now_s_ = now_s;
   state_ = s;
   have_state_ = true;
   if (armed_ && !autopilot_.armed()) {
@@ -266,6 +308,128 @@ vehicle::Kp2Inputs Commander::update(const control::VehicleState& s, double dt, 
     }
   }
   return autopilot_.update(s, dt);
+}
+
+// ---- Mission (PX4 navigator's mission block, multicopter only) ----
+
+MissionState Commander::mission_state() const {
+  if (mission_.empty()) return MissionState::kNoMission;
+  if (!mission_started_) return MissionState::kNotStarted;
+  if (mission_phase_ == MissionPhase::kDone) return MissionState::kComplete;
+  return nav_ == NavState::kMission ? MissionState::kActive : MissionState::kPaused;
+}
+
+void Commander::store_mission(std::vector<mavlink::MissionItemInt> items) {
+  mission_ = std::move(items);
+  mission_seq_ = 0;
+  mission_started_ = false;
+  mission_phase_ = MissionPhase::kDone;
+  if (nav_ == NavState::kMission && armed_) {
+    if (mission_.empty()) {
+      set_nav(NavState::kLoiter, now_s_);  // PX4 leaves a mission that was cleared under it for Hold
+    } else {
+      apply_nav();
+    }
+  }
+}
+
+bool Commander::set_mission_current(std::uint16_t seq) {
+  if (seq >= mission_.size()) return false;
+  mission_seq_ = seq;
+  if (nav_ == NavState::kMission && armed_) start_mission_item();
+  return true;
+}
+
+void Commander::start_mission_item() {
+  mission_started_ = true;
+  if (mission_seq_ >= mission_.size()) {
+    if (mission_phase_ != MissionPhase::kDone) status(MavSeverity::info, "Mission finished, loitering");
+    mission_phase_ = MissionPhase::kDone;
+    autopilot_.hold();
+    return;
+  }
+  const mavlink::MissionItemInt& item = mission_[mission_seq_];
+  const auto cmd = static_cast<MavCmd>(item.command);
+  if (cmd == MavCmd::nav_return_to_launch) {
+    mission_item_done();
+    set_nav(NavState::kReturn, now_s_);
+    return;
+  }
+  const Eigen::Vector3d& here = state_.position_ned;
+  mission_target_ = mission_target(p_, item, home_, here);
+  const double target_height = home_.z() - mission_target_.z();
+  if (cmd == MavCmd::nav_takeoff || (autopilot_.landed() && cmd != MavCmd::nav_land)) {
+    // On the ground a multicopter mission climbs first: to the takeoff item's altitude, else to the higher of
+    // MIS_TAKEOFF_ALT and the first waypoint's.
+    mission_climb_m_ = cmd == MavCmd::nav_takeoff ? std::max(target_height, kTakeoffAcceptance + 0.1)
+                                                  : std::max(target_height, p_.takeoff_altitude_m);
+    mission_phase_ = MissionPhase::kClimb;
+    if (autopilot_.landed()) {
+      autopilot_.takeoff(mission_climb_m_);
+    } else {
+      autopilot_.go_to(Eigen::Vector3d(here.x(), here.y(), home_.z() - mission_climb_m_));
+    }
+    return;
+  }
+  mission_phase_ = MissionPhase::kFly;
+  if (cmd == MavCmd::nav_land) mission_target_.z() = here.z();  // fly over the spot at this height, then land
+  autopilot_.go_to(mission_target_);
+}
+
+void Commander::mission_item_done() {
+  reached_.push_back(mission_seq_);
+  ++mission_seq_;
+}
+
+void Commander::sequence_mission() {
+  if (!armed_) return;
+  const Eigen::Vector3d& p = state_.position_ned;
+  const mavlink::MissionItemInt* item = mission_seq_ < mission_.size() ? &mission_[mission_seq_] : nullptr;
+  switch (mission_phase_) {
+    case MissionPhase::kClimb:
+      if (!autopilot_.landed() && home_.z() - p.z() >= mission_climb_m_ - kTakeoffAcceptance) {
+        if (item && static_cast<MavCmd>(item->command) == MavCmd::nav_takeoff) {
+          mission_item_done();
+          start_mission_item();
+        } else {
+          mission_phase_ = MissionPhase::kFly;
+          autopilot_.go_to(mission_target_);
+        }
+      }
+      break;
+    case MissionPhase::kFly: {
+      if (!item) break;
+      const double radius = item->param2 > 0.0F ? double{item->param2} : p_.acceptance_radius_m;
+      const bool there = (p.head<2>() - mission_target_.head<2>()).norm() <= radius &&
+                         std::fabs(p.z() - mission_target_.z()) <= p_.altitude_radius_m;
+      if (!there) break;
+      if (static_cast<MavCmd>(item->command) == MavCmd::nav_land) {
+        mission_phase_ = MissionPhase::kLand;
+        autopilot_.land();
+      } else if (item->param1 > 0.0F) {
+        mission_phase_ = MissionPhase::kHold;
+        mission_hold_until_s_ = now_s_ + double{item->param1};
+      } else {
+        mission_item_done();
+        start_mission_item();
+      }
+      break;
+    }
+    case MissionPhase::kHold:
+      if (now_s_ >= mission_hold_until_s_) {
+        mission_item_done();
+        start_mission_item();
+      }
+      break;
+    case MissionPhase::kLand:
+      if (autopilot_.landed()) {
+        mission_item_done();
+        mission_phase_ = MissionPhase::kDone;
+        status(MavSeverity::info, "Mission finished, landed");
+      }
+      break;
+    case MissionPhase::kDone: break;
+  }
 }
 
 }  // namespace vdt::px4sim

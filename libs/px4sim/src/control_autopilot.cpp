@@ -13,13 +13,13 @@ control::ControlGains gains_with_limits(control::ControlGains g, const Px4Params
 }
 
 ControlAutopilot::ControlAutopilot(const control::ControlGains& gains, const propulsion::PropulsionParams& propulsion)
-    : fc_(gains, propulsion) {}
+    : fc_(gains, propulsion), land_speed_mps_(gains.modes.land_speed_mps) {}
 
 void ControlAutopilot::land() {
   // PX4 Land descends at MPC_LAND_SPEED and leaves the disarm to the commander (COM_DISARM_LAND); the
   // controller's own land mode disarms at touchdown, so the descent is flown as a velocity command.
   control::VelocityCommand c;
-  c.velocity_ned = Eigen::Vector3d(0.0, 0.0, fc_.gains().modes.land_speed_mps);
+  c.velocity_ned = Eigen::Vector3d(0.0, 0.0, land_speed_mps_);
   c.yaw_rate_rad_s = 0.0;
   fc_.set_velocity(c);
 }

@@ -14,6 +14,7 @@ std::string_view name(NavState s) noexcept {
     case NavState::kLand: return "Land";
     case NavState::kReturn: return "Return";
     case NavState::kTakeoff: return "Takeoff";
+    case NavState::kMission: return "Mission";
   }
   return "?";
 }
@@ -26,6 +27,7 @@ Px4Mode px4_mode(NavState s) noexcept {
     case NavState::kLand: return pm::auto_land;
     case NavState::kReturn: return pm::auto_rtl;
     case NavState::kTakeoff: return pm::auto_takeoff;
+    case NavState::kMission: return pm::auto_mission;
   }
   return pm::posctl;
 }
@@ -34,7 +36,7 @@ std::uint32_t custom_mode(NavState s) noexcept { return mavlink::encode_px4_cust
 
 std::optional<NavState> nav_state_from(Px4Mode m) noexcept {
   for (NavState s : {NavState::kPosctl, NavState::kOffboard, NavState::kLoiter, NavState::kLand,
-                     NavState::kReturn, NavState::kTakeoff}) {
+                     NavState::kReturn, NavState::kTakeoff, NavState::kMission}) {
     if (px4_mode(s) == m) return s;
   }
   return std::nullopt;

@@ -51,11 +51,14 @@ ml::MavState system_status(const Commander& c) {
 }  // namespace
 
 Px4Node::Px4Node(Commander& commander, std::optional<SigningOptions> signing)
-    : commander_(commander), parser_(make_parser(signing)), sender_(make_sender(commander, signing)) {}
+    : commander_(commander),
+      parser_(make_parser(signing)),
+      sender_(make_sender(commander, signing)),
+      params_(commander),
+      missions_(commander) {}
 
 bool Px4Node::for_us(std::uint8_t target_system, std::uint8_t target_component) const {
-  const Px4Params& p = commander_.params();
-  return (target_system == 0 || target_system == p.sysid) && (target_component == 0 || target_component == p.compid);
+  return addressed_to(commander_.params(), target_system, target_component);
 }
 
 void Px4Node::receive(std::span<const std::uint8_t> datagram, double now_s, std::vector<ml::Frame>& out) {
@@ -109,6 +112,8 @@ void Px4Node::dispatch(const ml::Frame& fr, double now_s, std::vector<ml::Frame>
     reply.target_system = fr.sysid();
     reply.target_component = fr.compid();
     out.push_back(sender_.encode(reply));
+  } else if (params_.handle(fr, sender_, out) || missions_.handle(fr, now_s, sender_, out)) {
+    // the parameter or mission protocol took it
   }
 }
 
@@ -131,6 +136,10 @@ void Px4Node::command(const ml::CommandLong& c, std::uint8_t from_sys, std::uint
       result = ok ? ml::MavResult::accepted : ml::MavResult::denied;
       break;
     }
+    case ml::MavCmd::request_autopilot_capabilities:
+      build(ml::AutopilotVersion::kId, now_s, extra);
+      result = ml::MavResult::accepted;
+      break;
     default: result = commander_.handle_command(c, now_s);
   }
   ml::CommandAck ack;
@@ -304,18 +313,40 @@ bool Px4Node::build(std::uint32_t msgid, double now_s, std::vector<ml::Frame>& o
       out.push_back(sender_.encode(m));
       return true;
     }
+    case ml::AutopilotVersion::kId: {
+      ml::AutopilotVersion m;
+      m.capabilities = kCapabilities;
+      // PX4's version word: major << 24 | minor << 16 | patch << 8 | type (255 = release); v1.14.0 here.
+      m.flight_sw_version = (1U << 24U) | (14U << 16U) | (0U << 8U) | 255U;
+      m.uid = 0x5644542D4B503200ULL | p.sysid;  // "VDT-KP2" and the system id: stable per vehicle
+      out.push_back(sender_.encode(m));
+      return true;
+    }
+    case ml::MissionCurrent::kId: out.push_back(sender_.encode(mission_current_message(commander_))); return true;
     default: return false;
   }
 }
 
 void Px4Node::emit(double now_s, const VehicleSnapshot& measured, std::vector<ml::Frame>& out) {
+  emit(now_s, measured, commander_.take_announcements(), out);
+}
+
+void Px4Node::emit(double now_s, const VehicleSnapshot& measured, const Announcements& news,
+                   std::vector<ml::Frame>& out) {
   last_ = measured;
-  for (const StatusMessage& m : commander_.take_status()) {
+  for (const StatusMessage& m : news.status) {
     ml::Statustext t;
     t.severity = m.severity;
     t.set_text(m.text);
     out.push_back(sender_.encode(t));
   }
+  for (const std::uint16_t seq : news.reached) {
+    ml::MissionItemReached r;
+    r.seq = seq;
+    out.push_back(sender_.encode(r));
+    out.push_back(sender_.encode(mission_current_message(commander_)));  // PX4 reports the new current at once
+  }
+  missions_.tick(now_s, sender_, out);
   for (const std::uint32_t id : rates_.due(now_s)) build(id, now_s, out);
 }
 

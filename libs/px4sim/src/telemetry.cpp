@@ -40,6 +40,7 @@ TelemetryRates::TelemetryRates() {
   add(ml::PositionTargetLocalNed::kId, 10.0);
   add(ml::VfrHud::kId, 10.0);
   add(ml::HomePosition::kId, 0.5);
+  add(ml::MissionCurrent::kId, 1.0);  // PX4 streams it on every link so a ground station sees mission progress
 }
 
 bool TelemetryRates::set_interval(std::uint32_t msgid, double interval_us) {

@@ -1,10 +1,11 @@
 // vehicle-sim: the aircraft stand-in. It speaks only MAVLink over UDP, on PX4 SITL's offboard/API link
-// (server 127.0.0.1:14580, locked onto the first sender), so a bridge that works against it also works
-// against a real PX4. Inside: the KP-2 model with the "real aircraft" parameter set, the libs/control
+// (server 127.0.0.1:14580, locked onto the first sender) and optionally its ground-station link (18570), so a
+// bridge or a ground station that works against it also works against a real PX4. Inside: the KP-2 model with the "real aircraft" parameter set, the libs/control
 // autopilot and PX4's commander rules (vdt::px4sim). No DDS (docs/VEHICLE_SIM.md).
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -36,6 +37,18 @@ vdt::mavlink::SigningKey read_key(const std::filesystem::path& file) {
   }
 }
 
+// One UDP link of the vehicle: its socket, the peer it locked onto and what it counted.
+struct LinkIo {
+  LinkIo(std::string link_name, const mr::Ipv4Address& bind, double peer_timeout_s)
+      : name(std::move(link_name)),
+        socket(bind),
+        peer(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(peer_timeout_s))) {}
+  std::string name;
+  mr::UdpSocket socket;
+  mr::PeerLock peer;
+  std::uint64_t refused = 0, sent = 0, send_errors = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,9 +61,13 @@ int main(int argc, char** argv) {
   vdt::app::add_common_options(cli, common);
   bool check_config = false;
   std::optional<int> port;
+  std::optional<int> gcs_port;
   std::optional<double> speed;
   cli.add_flag("--check-config", check_config, "validate the configuration and exit");
   cli.add_option("--port", port, "UDP port to listen on (0: any free port, logged in link.open)")
+      ->check(CLI::Range(0, 65535));
+  cli.add_option("--gcs-port", gcs_port,
+                 "enable the ground-station link (PX4 SITL's 18570) on this UDP port (0: any free port)")
       ->check(CLI::Range(0, 65535));
   cli.add_option("--speed", speed, "simulated seconds per wall-clock second (0.1..50)")->check(CLI::Range(0.1, 50.0));
   try {
@@ -73,6 +90,10 @@ int main(int argc, char** argv) {
                                             config.signing_link_id, vdt::mavlink::system_unix_us};
     }
     if (port) config.bind.port = static_cast<std::uint16_t>(*port);
+    if (gcs_port) {
+      config.gcs_bind = config.gcs_bind.value_or(mr::loopback(18570));
+      config.gcs_bind->port = static_cast<std::uint16_t>(*gcs_port);
+    }
     if (speed) config.speed = *speed;
     if (check_config) {
       std::cout << doc.source() << ": configuration is valid\n";
@@ -81,48 +102,57 @@ int main(int argc, char** argv) {
     vdt::app::Logger log(name, vdt::app::parse_log_level(common.log_level),
                          vdt::app::parse_log_format(common.log_format));
 
-    vs::VehicleLoop loop(config, params, gains, std::move(signing));
-    mr::UdpSocket socket(config.bind);
-    mr::PeerLock peer(std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(config.peer_timeout_s)));
-    const auto local = socket.local_address();
-    log.info("link.open", {{"local", mr::to_string(local)}, {"port", static_cast<int>(local.port)}});
+    std::vector<std::unique_ptr<LinkIo>> links;
+    links.push_back(std::make_unique<LinkIo>("offboard", config.bind, config.peer_timeout_s));
+    if (config.gcs_bind) links.push_back(std::make_unique<LinkIo>("gcs", *config.gcs_bind, config.peer_timeout_s));
+    vs::VehicleLoop loop(config, params, gains, signing, links.size());
+    for (const auto& l : links) {
+      const auto local = l->socket.local_address();
+      log.info("link.open", {{"link", l->name}, {"local", mr::to_string(local)}, {"port", static_cast<int>(local.port)}});
+    }
     log.info("vehicle_sim.ready",
              {{"config", doc.source()}, {"sysid", static_cast<int>(config.px4.sysid)},
               {"physics_hz", config.physics_rate_hz}, {"speed", config.speed},
               {"signing", !config.signing_key_file ? std::string("off")
                                                    : config.signing_required ? "required" : "optional"},
-              {"version", std::string(vdt::app::version())}});
+              {"links", static_cast<int>(links.size())}, {"version", std::string(vdt::app::version())}});
     log.flush();
 
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     std::array<std::uint8_t, 65536> buffer{};
-    std::uint64_t refused = 0, overruns = 0, sent = 0, send_errors = 0;
+    std::uint64_t overruns = 0;
     auto last_mode = loop.commander().nav_state();
     bool last_armed = false;
     while (!stop.stop_requested()) {
-      for (;;) {  // drain every datagram waiting
-        const mr::ReceiveResult r = socket.receive(buffer);
-        if (r.status != mr::IoStatus::done) break;
-        const std::span<const std::uint8_t> datagram(buffer.data(), r.size);
-        const auto admit = peer.admit(r.from, Clock::now(), [&] { return vdt::mavlink::holds_checked_frame(datagram); });
-        if (admit == mr::PeerLock::Admit::refused) {
-          ++refused;
-          continue;
+      for (std::size_t i = 0; i < links.size(); ++i) {
+        LinkIo& l = *links[i];
+        for (;;) {  // drain every datagram waiting
+          const mr::ReceiveResult r = l.socket.receive(buffer);
+          if (r.status != mr::IoStatus::done) break;
+          const std::span<const std::uint8_t> datagram(buffer.data(), r.size);
+          const auto admit =
+              l.peer.admit(r.from, Clock::now(), [&] { return vdt::mavlink::holds_checked_frame(datagram); });
+          if (admit == mr::PeerLock::Admit::refused) {
+            ++l.refused;
+            continue;
+          }
+          if (admit == mr::PeerLock::Admit::locked) {
+            log.info("link.peer", {{"link", l.name}, {"peer", mr::to_string(r.from)}, {"replaced", l.peer.replaced()}});
+          }
+          loop.receive(i, datagram);
         }
-        if (admit == mr::PeerLock::Admit::locked) {
-          log.info("link.peer", {{"peer", mr::to_string(r.from)}, {"replaced", peer.replaced()}});
-        }
-        loop.receive(datagram);
       }
       loop.step();
-      for (const auto& f : loop.take_outgoing()) {
-        if (!peer.peer()) break;  // nobody to talk to yet: PX4 drops too
-        if (socket.send_to(f.bytes(), *peer.peer()).status == mr::IoStatus::done) {
-          ++sent;
-        } else {
-          ++send_errors;
+      for (std::size_t i = 0; i < links.size(); ++i) {
+        LinkIo& l = *links[i];
+        for (const auto& f : loop.take_outgoing(i)) {
+          if (!l.peer.peer()) break;  // nobody to talk to yet: PX4 drops too
+          if (l.socket.send_to(f.bytes(), *l.peer.peer()).status == mr::IoStatus::done) {
+            ++l.sent;
+          } else {
+            ++l.send_errors;
+          }
         }
       }
       const auto& c = loop.commander();
@@ -140,15 +170,30 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_until(deadline);
       }
     }
-    const auto& ps = loop.node().parser_stats();
-    const auto& nc = loop.node().counters();
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const LinkIo& l = *links[i];
+      const auto& ps = loop.node(i).parser_stats();
+      const auto& nc = loop.node(i).counters();
+      const auto& pc = loop.node(i).param_counters();
+      const auto& mc = loop.node(i).mission_counters();
+      log.info("vehicle_sim.link",
+               {{"link", l.name}, {"frames_in", ps.frames}, {"parser_errors", ps.errors()},
+                {"unsigned_rejected", ps.unsigned_rejected}, {"replay", ps.replay}, {"bad_signature", ps.bad_signature},
+                {"commands", nc.commands}, {"setpoints_accepted", nc.setpoints_accepted},
+                {"setpoints_rejected", nc.setpoints_rejected}, {"param_sets", pc.sets_accepted},
+                {"param_sets_refused", pc.sets_refused}, {"mission_uploads", mc.uploads},
+                {"mission_uploads_failed", mc.uploads_failed}, {"foreign_refused", l.refused}, {"frames_out", l.sent},
+                {"send_errors", l.send_errors}});
+    }
+    const auto& ps = loop.node(0).parser_stats();
+    const auto& nc = loop.node(0).counters();
     log.info("vehicle_sim.stop",
              {{"signal", stop.signal_number()}, {"sim_time_s", loop.time()}, {"frames_in", ps.frames},
               {"parser_errors", ps.errors()}, {"unsigned_rejected", ps.unsigned_rejected}, {"replay", ps.replay},
               {"bad_signature", ps.bad_signature}, {"commands", nc.commands},
               {"setpoints_accepted", nc.setpoints_accepted}, {"setpoints_rejected", nc.setpoints_rejected},
-              {"foreign_refused", refused}, {"frames_out", sent}, {"send_errors", send_errors},
-              {"overruns", overruns}});
+              {"foreign_refused", links[0]->refused}, {"frames_out", links[0]->sent},
+              {"send_errors", links[0]->send_errors}, {"overruns", overruns}});
     return vdt::app::kExitOk;
   });
 }

@@ -15,14 +15,26 @@ Eigen::Vector3d vector3(const config::Node& n, std::string_view key, double limi
   return {v[0], v[1], v[2]};
 }
 
-void read_link(const config::Node& n, VehicleSimConfig& c) {
+// `address` and `port` of a link: loopback only.
+mavlink_router::Ipv4Address link_address(const config::Node& n, std::uint16_t default_port) {
   const std::string address = n.get<std::string>("address", "127.0.0.1");
-  const int port = static_cast<int>(n.get_in("port", 0, 65535, c.bind.port));
+  const int port = static_cast<int>(n.get_in("port", 0, 65535, default_port));
   const auto parsed = mavlink_router::parse_ipv4(address, static_cast<std::uint16_t>(port));
   if (!parsed) n.child("address").fail("'" + address + "' is not a dotted-quad IPv4 address");
   if (!parsed->is_loopback()) n.child("address").fail("only 127.0.0.0/8 is allowed (a simulator is a local program)");
-  c.bind = *parsed;
+  return *parsed;
+}
+
+void read_link(const config::Node& n, VehicleSimConfig& c) {
+  c.bind = link_address(n, c.bind.port);
   c.peer_timeout_s = n.get_in("peer_timeout_s", 0.01, 3600.0, c.peer_timeout_s);
+}
+
+void read_gcs_link(const config::Node& n, VehicleSimConfig& c) {
+  const bool enabled = n.get<bool>("enabled", false);
+  const mavlink_router::Ipv4Address a = link_address(n, 18570);
+  if (a.port == c.bind.port && a.port != 0 && enabled) n.child("port").fail("the offboard link uses this port");
+  if (enabled) c.gcs_bind = a;
 }
 
 void read_signing(const config::Node& n, VehicleSimConfig& c) {
@@ -68,6 +80,7 @@ VehicleSimConfig read_vehicle_sim_config(const config::Node& root) {
   if (!top) return c;
   const config::Node& n = *top;
   if (auto l = n.find("link")) read_link(*l, c);
+  if (auto g = n.find("gcs_link")) read_gcs_link(*g, c);
   if (auto p = n.find("px4")) c.px4 = px4sim::load_px4_params(*p);
   if (auto h = n.find("home")) {
     c.px4.home_lat_rad = h->get_degrees("lat_deg", -90.0, 90.0, c.px4.home_lat_rad);

@@ -15,6 +15,10 @@ namespace vdt::vehicle_sim {
 struct VehicleSimConfig {
   mavlink_router::Ipv4Address bind = mavlink_router::loopback(14580);  // PX4 SITL's offboard/API link
   double peer_timeout_s = 5.0;
+  // A second link for a ground station, PX4 SITL's GCS link (18570; QGroundControl's side is 14550). Off
+  // unless `gcs_link.enabled` or --gcs-port; it has its own peer, telemetry rates and mission transfers,
+  // and shares the vehicle (commander, parameters, mission) with the offboard link.
+  std::optional<mavlink_router::Ipv4Address> gcs_bind;
   px4sim::Px4Params px4{};
   std::optional<std::filesystem::path> vehicle_file;  // vdt::vehicle parameter file; none: the KP-2 defaults
   std::optional<std::filesystem::path> gains_file;    // vdt::control gains file; none: the tuned defaults

@@ -20,23 +20,29 @@ std::unique_ptr<vehicle::Simulator> make_simulator(const VehicleSimConfig& c, co
 }  // namespace
 
 VehicleLoop::VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Parameters& params,
-                         const control::ControlGains& gains, std::optional<px4sim::SigningOptions> signing)
+                         const control::ControlGains& gains, const std::optional<px4sim::SigningOptions>& signing,
+                         std::size_t links)
     : config_(config),
       dt_(1.0 / config.physics_rate_hz),
       sim_(make_simulator(config, params)),
       autopilot_(px4sim::gains_with_limits(gains, config.px4), params.propulsion),
       commander_(config.px4, autopilot_),
-      node_(commander_, std::move(signing)),
       noise_(config.noise),
-      actuators_(config.actuator_delay_s),
-      link_(config.telemetry_latency_s) {}
+      actuators_(config.actuator_delay_s) {
+  for (std::size_t i = 0; i < std::max<std::size_t>(links, 1); ++i) {
+    links_.push_back(std::make_unique<Link>(commander_, signing, config.telemetry_latency_s));
+  }
+}
 
 control::VehicleState VehicleLoop::truth() {
   const auto x = sim_->state();
   return control::state_from_simulation(sim_->time(), std::span<const double>(x.data(), x.size()), sim_->outputs());
 }
 
-void VehicleLoop::receive(std::span<const std::uint8_t> datagram) { node_.receive(datagram, time_s_, pending_); }
+void VehicleLoop::receive(std::size_t link, std::span<const std::uint8_t> datagram) {
+  Link& l = *links_.at(link);
+  l.node.receive(datagram, time_s_, l.pending);
+}
 
 void VehicleLoop::step() {
   // The autopilot sees the truth (a perfect estimator); the ground sees the noisy telemetry.
@@ -51,17 +57,22 @@ void VehicleLoop::step() {
   const control::VehicleState now = truth();
   const px4sim::VehicleSnapshot measured =
       noise_.apply(px4sim::snapshot_from_state(now, soc, sim_->outputs().propulsion.battery.current_a));
-  node_.emit(time_s_, measured, pending_);
-  for (mavlink::Frame& f : pending_) link_.push(time_s_, f);
-  pending_.clear();
+  // Status texts and reached mission items go to every link, as PX4 sends them on all its instances.
+  const px4sim::Announcements news = commander_.take_announcements();
+  for (auto& l : links_) {
+    l->node.emit(time_s_, measured, news, l->pending);
+    for (mavlink::Frame& f : l->pending) l->delay.push(time_s_, f);
+    l->pending.clear();
+  }
 }
 
-std::vector<mavlink::Frame> VehicleLoop::take_outgoing() {
+std::vector<mavlink::Frame> VehicleLoop::take_outgoing(std::size_t link) {
+  Link& l = *links_.at(link);
   std::vector<mavlink::Frame> out;
   // Replies produced by receive() since the last step leave with the same latency as telemetry.
-  for (mavlink::Frame& f : pending_) link_.push(time_s_, f);
-  pending_.clear();
-  while (auto f = link_.pop_due(time_s_)) out.push_back(*f);
+  for (mavlink::Frame& f : l.pending) l.delay.push(time_s_, f);
+  l.pending.clear();
+  while (auto f = l.delay.pop_due(time_s_)) out.push_back(*f);
   return out;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// One simulated aircraft without the socket: the physical KP-2 (its own parameter set, wind, actuator delay),
-// the PX4 stand-in (commander + libs/control autopilot + MAVLink node) and the telemetry path (sensor noise,
-// latency). step() advances one physics frame; frames ready to send come out of take_outgoing().
+// One simulated aircraft without the sockets: the physical KP-2 (its own parameter set, wind, actuator delay),
+// the PX4 stand-in (commander + libs/control autopilot) and one MAVLink node per link (offboard link, and the
+// ground-station link when configured), each with its telemetry path (latency). step() advances one physics
+// frame; frames ready to send on a link come out of take_outgoing(link).
 #include <memory>
 #include <span>
 #include <vector>
@@ -20,33 +21,41 @@ namespace vdt::vehicle_sim {
 class VehicleLoop {
  public:
   VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Parameters& params,
-              const control::ControlGains& gains, std::optional<px4sim::SigningOptions> signing);
+              const control::ControlGains& gains, const std::optional<px4sim::SigningOptions>& signing,
+              std::size_t links = 1);
 
-  // A datagram from the peer, handled at the current simulated time.
-  void receive(std::span<const std::uint8_t> datagram);
-  // One physics frame (1 / physics_rate_hz) with the autopilot, then the telemetry due.
+  // A datagram from a link's peer, handled at the current simulated time.
+  void receive(std::size_t link, std::span<const std::uint8_t> datagram);
+  // One physics frame (1 / physics_rate_hz) with the autopilot, then the telemetry due on every link.
   void step();
-  // Frames whose latency has passed, in order.
-  std::vector<mavlink::Frame> take_outgoing();
+  // Frames of a link whose latency has passed, in order.
+  std::vector<mavlink::Frame> take_outgoing(std::size_t link);
 
   [[nodiscard]] double time() const { return time_s_; }
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] const px4sim::Commander& commander() const { return commander_; }
-  [[nodiscard]] const px4sim::Px4Node& node() const { return node_; }
+  [[nodiscard]] std::size_t links() const { return links_.size(); }
+  [[nodiscard]] const px4sim::Px4Node& node(std::size_t link = 0) const { return links_.at(link)->node; }
   [[nodiscard]] control::VehicleState truth();
 
  private:
+  struct Link {
+    Link(px4sim::Commander& c, const std::optional<px4sim::SigningOptions>& signing, double latency_s)
+        : node(c, signing), delay(latency_s) {}
+    px4sim::Px4Node node;
+    px4sim::DelayLine<mavlink::Frame> delay;
+    std::vector<mavlink::Frame> pending;
+  };
+
   VehicleSimConfig config_;
   double dt_;
   double time_s_ = 0.0;
   std::unique_ptr<vehicle::Simulator> sim_;
   px4sim::ControlAutopilot autopilot_;
   px4sim::Commander commander_;
-  px4sim::Px4Node node_;
+  std::vector<std::unique_ptr<Link>> links_;  // Px4Node refers to the commander: never moved
   px4sim::SensorNoise noise_;
   px4sim::DelayLine<vehicle::Kp2Inputs> actuators_;
-  px4sim::DelayLine<mavlink::Frame> link_;
-  std::vector<mavlink::Frame> pending_;
 };
 
 }  // namespace vdt::vehicle_sim

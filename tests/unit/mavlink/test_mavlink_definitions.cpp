@@ -22,7 +22,7 @@ struct Published {
 };
 
 // Copied from the reference table (message | id | extra | len base/with extensions).
-constexpr std::array<Published, 22> kPublished{{
+constexpr std::array<Published, 36> kPublished{{
     {"HEARTBEAT", 0, 50, 9, 9},
     {"SYS_STATUS", 1, 124, 31, 43},
     {"SYSTEM_TIME", 2, 137, 12, 12},
@@ -45,6 +45,21 @@ constexpr std::array<Published, 22> kPublished{{
     {"EXTENDED_SYS_STATE", 245, 130, 2, 2},
     {"STATUSTEXT", 253, 83, 51, 54},
     {"ODOMETRY", 331, 91, 230, 233},
+    // Ground-station micro-services (common.xml; CRC_EXTRA as published in the C library's message table).
+    {"AUTOPILOT_VERSION", 148, 178, 60, 78},
+    {"PARAM_REQUEST_READ", 20, 214, 20, 20},
+    {"PARAM_REQUEST_LIST", 21, 159, 2, 2},
+    {"PARAM_VALUE", 22, 220, 25, 25},
+    {"PARAM_SET", 23, 168, 23, 23},
+    {"MISSION_SET_CURRENT", 41, 28, 4, 4},
+    {"MISSION_CURRENT", 42, 28, 2, 18},
+    {"MISSION_REQUEST_LIST", 43, 132, 2, 3},
+    {"MISSION_COUNT", 44, 221, 4, 9},
+    {"MISSION_CLEAR_ALL", 45, 232, 2, 3},
+    {"MISSION_ITEM_REACHED", 46, 11, 2, 2},
+    {"MISSION_ACK", 47, 153, 3, 8},
+    {"MISSION_REQUEST_INT", 51, 196, 4, 5},
+    {"MISSION_ITEM_INT", 73, 38, 37, 38},
 }};
 
 TEST(MavlinkDefinitions, CrcCheckValue) {

@@ -25,7 +25,10 @@ TEST(MavlinkRouterTargets, OffsetsFromDefinitionsMatchThePublishedLayouts) {
     int comp;
   };
   const Expected expected[] = {{4, 12, 13}, {11, 4, -1},  {75, 30, 31}, {76, 30, 31},
-                               {77, 8, 9},  {84, 50, 51}, {111, 16, 17}};
+                               {77, 8, 9},  {84, 50, 51}, {111, 16, 17},
+                               // parameter and mission protocols (common.xml; node-mavlink's offsets)
+                               {20, 2, 3},  {21, 0, 1},   {23, 4, 5},   {41, 2, 3},   {43, 0, 1},
+                               {44, 2, 3},  {45, 0, 1},   {47, 0, 1},   {51, 2, 3},   {73, 32, 33}};
   ASSERT_EQ(kTargetedMessages.size(), std::size(expected));
   for (const auto& e : expected) {
     const TargetFields* t = find_target_fields(e.id);

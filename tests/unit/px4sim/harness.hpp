@@ -64,6 +64,16 @@ class FakeAutopilot final : public Autopilot {
   control::OffboardSetpoint offboard{};
 };
 
+// Every frame of type M among `frames`, decoded.
+template <class M>
+std::vector<M> decoded(const std::vector<ml::Frame>& frames) {
+  std::vector<M> out;
+  for (const auto& f : frames) {
+    if (auto m = ml::decode<M>(f)) out.push_back(*m);
+  }
+  return out;
+}
+
 inline control::VehicleState ground_state(double t, double z = 0.0) {
   control::VehicleState s;
   s.time_s = t;

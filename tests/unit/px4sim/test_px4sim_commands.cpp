@@ -13,15 +13,6 @@ namespace {
 using ml::MavCmd;
 using ml::MavResult;
 
-template <class M>
-std::vector<M> decoded(const std::vector<ml::Frame>& frames) {
-  std::vector<M> out;
-  for (const auto& f : frames) {
-    if (auto m = ml::decode<M>(f)) out.push_back(*m);
-  }
-  return out;
-}
-
 TEST(Px4SimCommands, ArmDisarmParameterRules) {
   Harness h;
   h.commander.update(ground_state(0.0), 0.004, 0.0);
@@ -66,7 +57,8 @@ TEST(Px4SimCommands, SetModeResults) {
     EXPECT_EQ(h.ack(ml::make_px4_set_mode(mode, false, 1, 1), 0.0), MavResult::accepted);
     EXPECT_EQ(h.commander.nav_state(), nav);
   }
-  // A mode the stand-in cannot fly (Mission, Manual) is temporarily rejected; a malformed request denied.
+  // A mode the stand-in cannot fly (Manual), or Mission without a mission, is temporarily rejected; a malformed
+  // request denied.
   EXPECT_EQ(h.ack(ml::make_px4_set_mode(ml::px4_mode::auto_mission, false, 1, 1), 0.0),
             MavResult::temporarily_rejected);
   EXPECT_EQ(h.ack(ml::make_px4_set_mode(ml::Px4Mode::of(ml::Px4MainMode::manual), false, 1, 1), 0.0),

@@ -65,6 +65,7 @@ inline constexpr std::uint8_t safety_armed = 128;
 }  // namespace mode_flag
 
 enum class MavCmd : std::uint16_t {
+  nav_waypoint = 16,  // param1: hold s, param2: acceptance radius m
   nav_return_to_launch = 20,
   nav_land = 21,
   nav_takeoff = 22,  // param7: altitude
@@ -73,9 +74,11 @@ enum class MavCmd : std::uint16_t {
   do_set_mode = 176,  // param1: base mode flags, param2: custom main mode, param3: custom sub mode
   do_change_speed = 178,
   do_reposition = 192,
+  mission_start = 300,  // param1: first item, param2: last item
   component_arm_disarm = 400,  // param1: 1 arm / 0 disarm, param2: kArmDisarmForce forces
   set_message_interval = 511,  // param1: message id, param2: interval in microseconds
   request_message = 512,
+  request_autopilot_capabilities = 520,  // older ground stations; answered with AUTOPILOT_VERSION
   do_vtol_transition = 3000,  // param1: target MavVtolState (mc or fw)
 };
 

@@ -6,6 +6,7 @@
 
 #include "vdt/mavlink/message_table.hpp"
 #include "vdt/mavlink/messages_command.hpp"
+#include "vdt/mavlink/messages_protocol.hpp"
 #include "vdt/mavlink/messages_state.hpp"
 #include "vdt/mavlink/messages_system.hpp"
 
@@ -20,7 +21,9 @@ using CommonMessages =
     MessageList<Heartbeat, SysStatus, SystemTime, Ping, SetMode, Attitude, AttitudeQuaternion,
                 LocalPositionNed, GlobalPositionInt, VfrHud, CommandInt, CommandLong, CommandAck,
                 SetPositionTargetLocalNed, PositionTargetLocalNed, HighresImu, Timesync, BatteryStatus,
-                HomePosition, ExtendedSysState, Statustext, Odometry>;
+                HomePosition, ExtendedSysState, Statustext, Odometry, AutopilotVersion, ParamRequestRead,
+                ParamRequestList, ParamValue, ParamSet, MissionSetCurrent, MissionCurrent, MissionRequestList,
+                MissionCount, MissionClearAll, MissionItemReached, MissionAck, MissionRequestInt, MissionItemInt>;
 
 template <Message... M>
 constexpr auto make_message_infos(MessageList<M...> /*list*/) {

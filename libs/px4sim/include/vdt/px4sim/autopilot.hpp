@@ -22,6 +22,7 @@ class Autopilot {
   virtual void hold() = 0;                                  // hold the position of the next update
   virtual void takeoff(double altitude_m) = 0;              // climb to altitude above the arming point
   virtual void land() = 0;                                  // descend; stays armed on touchdown
+  virtual void set_land_speed(double /*mps*/) {}            // MPC_LAND_SPEED changed (PARAM_SET)
   virtual void go_to(const Eigen::Vector3d& position_ned) = 0;
   virtual void set_offboard(const control::OffboardSetpoint& s) = 0;  // holds at least one of pos/vel/acc
   virtual bool transition_to_fw() = 0;                      // false when not possible now

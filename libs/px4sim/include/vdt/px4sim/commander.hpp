@@ -11,6 +11,7 @@
 #include "vdt/mavlink/enums.hpp"
 #include "vdt/mavlink/messages_command.hpp"
 #include "vdt/px4sim/autopilot.hpp"
+#include "vdt/px4sim/mission.hpp"
 #include "vdt/px4sim/nav_state.hpp"
 #include "vdt/px4sim/params.hpp"
 #include "vdt/px4sim/setpoint.hpp"
@@ -22,11 +23,18 @@ struct StatusMessage {
   std::string text;
 };
 
+// What the vehicle announces to every link at once (PX4 sends these on all its MAVLink instances).
+struct Announcements {
+  std::vector<StatusMessage> status;
+  std::vector<std::uint16_t> reached;  // MISSION_ITEM_REACHED sequence numbers
+};
+
 class Commander {
  public:
   Commander(const Px4Params& params, Autopilot& autopilot);
 
-  // COMPONENT_ARM_DISARM, DO_SET_MODE, NAV_TAKEOFF, NAV_LAND, NAV_RETURN_TO_LAUNCH, DO_VTOL_TRANSITION.
+  // COMPONENT_ARM_DISARM, DO_SET_MODE, NAV_TAKEOFF, NAV_LAND, NAV_RETURN_TO_LAUNCH, DO_VTOL_TRANSITION,
+  // MISSION_START.
   // Other commands: UNSUPPORTED (the link layer answers the ones it owns first).
   mavlink::MavResult handle_command(const mavlink::CommandLong& c, double now_s);
 
@@ -55,6 +63,20 @@ class Commander {
 
   // STATUSTEXT messages produced since the last call.
   std::vector<StatusMessage> take_status();
+  // Status texts and reached mission items since the last call, for every link.
+  Announcements take_announcements();
+
+  // Parameters from now on (PARAM_SET): validated first; false (and nothing changed) when they are not valid.
+  bool set_params(const Px4Params& p);
+
+  // The mission (MISSION_ITEM_INT as uploaded, already checked by mission_item_problem). A new mission
+  // replaces the old one; flown from its first item if the vehicle is in Mission now.
+  void store_mission(std::vector<mavlink::MissionItemInt> items);
+  [[nodiscard]] const std::vector<mavlink::MissionItemInt>& mission() const { return mission_; }
+  [[nodiscard]] std::uint16_t mission_current() const { return mission_seq_; }
+  [[nodiscard]] MissionState mission_state() const;
+  // MISSION_SET_CURRENT: false when seq is not an item.
+  bool set_mission_current(std::uint16_t seq);
 
  private:
   mavlink::MavResult arm_disarm(const mavlink::CommandLong& c, double now_s);
@@ -66,6 +88,9 @@ class Commander {
   void apply_nav();
   void status(mavlink::MavSeverity sev, std::string text);
   void sequence_modes();
+  void start_mission_item();
+  void sequence_mission();
+  void mission_item_done();
 
   Px4Params p_;
   Autopilot& autopilot_;
@@ -87,6 +112,16 @@ class Commander {
   double takeoff_altitude_m_ = 0.0;
   enum class ReturnPhase : std::uint8_t { kClimb, kCruise, kLand } return_phase_ = ReturnPhase::kClimb;
   std::vector<StatusMessage> status_;
+  double now_s_ = 0.0;
+  // Mission.
+  std::vector<mavlink::MissionItemInt> mission_;
+  std::uint16_t mission_seq_ = 0;
+  bool mission_started_ = false;
+  enum class MissionPhase : std::uint8_t { kClimb, kFly, kHold, kLand, kDone } mission_phase_ = MissionPhase::kDone;
+  Eigen::Vector3d mission_target_ = Eigen::Vector3d::Zero();
+  double mission_climb_m_ = 0.0;
+  double mission_hold_until_s_ = 0.0;
+  std::vector<std::uint16_t> reached_;
 };
 
 }  // namespace vdt::px4sim

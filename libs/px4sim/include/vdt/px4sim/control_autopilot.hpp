@@ -21,6 +21,7 @@ class ControlAutopilot final : public Autopilot {
   void hold() override { fc_.hold(); }
   void takeoff(double altitude_m) override { fc_.takeoff(altitude_m); }
   void land() override;
+  void set_land_speed(double mps) override { land_speed_mps_ = mps; }
   void go_to(const Eigen::Vector3d& position_ned) override;
   void set_offboard(const control::OffboardSetpoint& s) override { fc_.set_offboard(s); }
   bool transition_to_fw() override { return fc_.transition_to_fw(); }
@@ -34,6 +35,7 @@ class ControlAutopilot final : public Autopilot {
 
  private:
   control::FlightController fc_;
+  double land_speed_mps_;
 };
 
 }  // namespace vdt::px4sim

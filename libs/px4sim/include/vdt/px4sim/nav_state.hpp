@@ -8,7 +8,7 @@
 
 namespace vdt::px4sim {
 
-enum class NavState : std::uint8_t { kPosctl, kOffboard, kLoiter, kLand, kReturn, kTakeoff };
+enum class NavState : std::uint8_t { kPosctl, kOffboard, kLoiter, kLand, kReturn, kTakeoff, kMission };
 
 std::string_view name(NavState s) noexcept;  // PX4's names: "Position", "Offboard", "Hold", ...
 mavlink::Px4Mode px4_mode(NavState s) noexcept;

@@ -1,8 +1,9 @@
 #pragma once
-// The vehicle's MAVLink endpoint without a socket: datagrams in, frames out. It parses (and, with a key,
-// verifies signatures), drops what PX4 drops (its own sysid/compid, other targets), answers COMMAND_LONG /
-// COMMAND_INT with COMMAND_ACK, TIMESYNC requests, SET_MESSAGE_INTERVAL and REQUEST_MESSAGE, passes
-// setpoints to the commander and streams telemetry at its rates.
+// One of the vehicle's MAVLink links without a socket: datagrams in, frames out (PX4 runs one mavlink instance
+// per link; several Px4Nodes share one Commander). It parses (and, with a key, verifies signatures), drops what
+// PX4 drops (its own sysid/compid, other targets), answers COMMAND_LONG / COMMAND_INT with COMMAND_ACK,
+// TIMESYNC requests, SET_MESSAGE_INTERVAL and REQUEST_MESSAGE (AUTOPILOT_VERSION among the messages), runs
+// the parameter and mission protocols, passes setpoints to the commander and streams telemetry at its rates.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -13,6 +14,8 @@
 #include "vdt/mavlink/sender.hpp"
 #include "vdt/mavlink/signing.hpp"
 #include "vdt/px4sim/commander.hpp"
+#include "vdt/px4sim/mission_protocol.hpp"
+#include "vdt/px4sim/param_protocol.hpp"
 #include "vdt/px4sim/telemetry.hpp"
 
 namespace vdt::px4sim {
@@ -23,6 +26,13 @@ struct SigningOptions {
   std::uint8_t link_id = 0;
   mavlink::UnixClock clock = mavlink::system_unix_us;
 };
+
+// AUTOPILOT_VERSION.capabilities: what PX4 sets and this stand-in implements (PX4 also sets MISSION_FLOAT,
+// FTP, SET_ATTITUDE_TARGET, SET_POSITION_TARGET_GLOBAL_INT, MISSION_FENCE and MISSION_RALLY, which it lacks).
+inline constexpr std::uint64_t kCapabilities =
+    mavlink::capability::mission_int | mavlink::capability::command_int |
+    mavlink::capability::param_encode_bytewise | mavlink::capability::set_position_target_local_ned |
+    mavlink::capability::mavlink2;
 
 struct NodeCounters {
   std::uint64_t ignored_own_source = 0;  // frames carrying the vehicle's own sysid/compid
@@ -38,11 +48,16 @@ class Px4Node {
 
   // One datagram from the peer at now_s; immediate replies are appended to `out`.
   void receive(std::span<const std::uint8_t> datagram, double now_s, std::vector<mavlink::Frame>& out);
-  // Status texts and the telemetry due at now_s, from the measured snapshot.
+  // Status texts and the telemetry due at now_s, from the measured snapshot (the only link: it takes the
+  // commander's announcements itself).
   void emit(double now_s, const VehicleSnapshot& measured, std::vector<mavlink::Frame>& out);
+  // The same for one of several links: the announcements were taken once and go to every link.
+  void emit(double now_s, const VehicleSnapshot& measured, const Announcements& news, std::vector<mavlink::Frame>& out);
 
   [[nodiscard]] const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }
   [[nodiscard]] const NodeCounters& counters() const { return counters_; }
+  [[nodiscard]] const ParamCounters& param_counters() const { return params_.counters(); }
+  [[nodiscard]] const MissionCounters& mission_counters() const { return missions_.counters(); }
   TelemetryRates& rates() { return rates_; }
 
   // One message of the telemetry set built from the last snapshot (REQUEST_MESSAGE); false if not one.
@@ -60,6 +75,8 @@ class Px4Node {
   TelemetryRates rates_;
   VehicleSnapshot last_{};
   NodeCounters counters_{};
+  ParamProtocol params_;
+  MissionProtocol missions_;
 };
 
 }  // namespace vdt::px4sim

@@ -55,3 +55,14 @@ if(VDT_BUILD_BENCH)
   find_package(benchmark QUIET)
   vdt_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
 endif()
+
+# The VR view and the operator console (services/vr-renderer, services/console, libs/render): headless
+# OpenGL ES 3 through EGL, JPEG frames through TurboJPEG, HTTP and WebSocket through Boost.Beast (headers only).
+pkg_check_modules(EGL QUIET IMPORTED_TARGET egl)
+vdt_require(EGL_FOUND "EGL" libegl-dev)
+pkg_check_modules(GLESV2 QUIET IMPORTED_TARGET glesv2)
+vdt_require(GLESV2_FOUND "OpenGL ES 3 (GLESv2)" libgles-dev)
+pkg_check_modules(TURBOJPEG QUIET IMPORTED_TARGET libturbojpeg)
+vdt_require(TURBOJPEG_FOUND "TurboJPEG" libturbojpeg0-dev)
+find_package(Boost 1.74 QUIET)
+vdt_require(Boost_FOUND "Boost (Beast, Asio)" libboost-dev)

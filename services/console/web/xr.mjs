@@ -1,0 +1,77 @@
+// WebXR immersive-vr: each eye of the headset shows its half of the renderer's side-by-side stereo frame (the
+// whole frame in both eyes when the stream is mono). The renderer draws both eyes with its own IPD and
+// asymmetric frustums; the headset's pose is not sent back (no reprojection), so this is a fixed stereo
+// window, a first step, not a head-tracked view.
+const VS = `#version 300 es
+in vec2 p; out vec2 uv; uniform vec4 u_rect;
+void main() { uv = u_rect.xy + (p * 0.5 + 0.5) * u_rect.zw; uv.y = 1.0 - uv.y; gl_Position = vec4(p, 0.0, 1.0); }`;
+const FS = `#version 300 es
+precision mediump float; in vec2 uv; out vec4 o; uniform sampler2D t;
+void main() { o = texture(t, uv); }`;
+
+export async function xrSupported() {
+  return !!(navigator.xr && await navigator.xr.isSessionSupported('immersive-vr').catch(() => false));
+}
+
+export async function startXr(stream, report) {
+  const session = await navigator.xr.requestSession('immersive-vr');
+  const canvas = document.createElement('canvas');
+  const gl = canvas.getContext('webgl2', { xrCompatible: true });
+  await gl.makeXRCompatible?.();
+  const layer = new XRWebGLLayer(session, gl);
+  session.updateRenderState({ baseLayer: layer });
+  const space = await session.requestReferenceSpace('local');
+  const compile = (type, src) => { const s = gl.createShader(type); gl.shaderSource(s, src); gl.compileShader(s); return s; };
+  const prog = gl.createProgram();
+  gl.attachShader(prog, compile(gl.VERTEX_SHADER, VS));
+  gl.attachShader(prog, compile(gl.FRAGMENT_SHADER, FS));
+  gl.linkProgram(prog);
+  const buf = gl.createBuffer();
+  gl.bindBuffer(gl.ARRAY_BUFFER, buf);
+  gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, 1, 1]), gl.STATIC_DRAW);
+  const tex = gl.createTexture();
+  gl.bindTexture(gl.TEXTURE_2D, tex);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  let uploaded = null;
+  const info = { frames: 0, views: 0, eyes: [], viewports: [], stereoSource: false };
+  const onFrame = (time, frame) => {
+    session.requestAnimationFrame(onFrame);
+    const pose = frame.getViewerPose(space);
+    if (!pose) return;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, layer.framebuffer);
+    gl.clearColor(0, 0, 0, 1);
+    gl.clear(gl.COLOR_BUFFER_BIT);
+    if (stream.latest && stream.latest !== uploaded) {
+      gl.bindTexture(gl.TEXTURE_2D, tex);
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, gl.RGBA, gl.UNSIGNED_BYTE, stream.latest);
+      uploaded = stream.latest;
+    }
+    const stereo = !!stream.latestHeader?.stereo;
+    gl.useProgram(prog);
+    gl.bindBuffer(gl.ARRAY_BUFFER, buf);
+    const loc = gl.getAttribLocation(prog, 'p');
+    gl.enableVertexAttribArray(loc);
+    gl.vertexAttribPointer(loc, 2, gl.FLOAT, false, 0, 0);
+    const rect = gl.getUniformLocation(prog, 'u_rect');
+    info.eyes = [];
+    info.viewports = [];
+    pose.views.forEach((view, i) => {
+      const vp = layer.getViewport(view);
+      gl.viewport(vp.x, vp.y, vp.width, vp.height);
+      const right = view.eye === 'right' || (view.eye === 'none' && i === 1);
+      // Texture v runs top-down after the flip in the shader; the left eye takes u in [0, 0.5).
+      gl.uniform4f(rect, stereo ? (right ? 0.5 : 0.0) : 0.0, 0.0, stereo ? 0.5 : 1.0, 1.0);
+      if (uploaded) gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+      info.eyes.push({ eye: view.eye, x: view.transform.position.x, y: view.transform.position.y, z: view.transform.position.z });
+      info.viewports.push({ x: vp.x, y: vp.y, width: vp.width, height: vp.height });
+    });
+    info.frames++;
+    info.views = pose.views.length;
+    info.stereoSource = stereo;
+    report?.(info);
+  };
+  session.requestAnimationFrame(onFrame);
+  return session;
+}

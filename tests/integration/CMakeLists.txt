@@ -72,3 +72,21 @@ add_dependencies(test_vr_renderer vr-renderer)
 vdt_add_test(test_console SOURCES test_console.cpp
   DEPS vdt::bus vdt::test_support Boost::headers nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 add_dependencies(test_console console)
+
+# The console in headless Chromium through puppeteer-core (tests/browser); a fixture installs the pinned npm
+# packages (puppeteer-core, IWER) when tests/browser/node_modules is missing.
+find_program(VDT_NODE_EXECUTABLE node)
+find_program(VDT_NPM_EXECUTABLE npm)
+if(VDT_NODE_EXECUTABLE AND VDT_NPM_EXECUTABLE)
+  vdt_add_test(test_console_browser SOURCES test_console_browser.cpp
+    DEPS vdt::bus vdt::test_support Boost::headers nlohmann_json::nlohmann_json LABELS "integration;browser" TIMEOUT 240)
+  target_compile_definitions(test_console_browser PRIVATE VDT_NODE_EXECUTABLE="${VDT_NODE_EXECUTABLE}")
+  add_dependencies(test_console_browser console vr-renderer)
+  add_test(NAME test_console_browser_npm
+           COMMAND ${CMAKE_COMMAND} -DNPM=${VDT_NPM_EXECUTABLE} -DDIR=${PROJECT_SOURCE_DIR}/tests/browser
+                   -P ${PROJECT_SOURCE_DIR}/tests/browser/ensure_node_modules.cmake)
+  set_tests_properties(test_console_browser_npm PROPERTIES FIXTURES_SETUP browser_npm TIMEOUT 600 LABELS "integration;browser")
+  set_tests_properties(test_console_browser PROPERTIES FIXTURES_REQUIRED browser_npm)
+else()
+  message(WARNING "node/npm not found: test_console_browser (the console in headless Chromium) is not built")
+endif()

@@ -1,6 +1,7 @@
 #include "vdt/mcap/rolling_writer.hpp"
 
 #include <cstdio>
+#include <mutex>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -82,6 +83,10 @@ class RollingWriter::Impl {
   }
 
   std::filesystem::path current_path() const { return current_; }
+  std::vector<std::filesystem::path> closed_files() const {
+    std::lock_guard lock(closed_mutex_);
+    return closed_;
+  }
   std::uint32_t file_count() const { return index_; }
 
  private:
@@ -115,6 +120,10 @@ class RollingWriter::Impl {
     writer_->close();
     ClosedFile closed{current_, index_, writer_->stats()};
     writer_.reset();
+    {
+      std::lock_guard lock(closed_mutex_);
+      closed_.push_back(closed.path);
+    }
     if (on_closed_) on_closed_(closed);
   }
 
@@ -125,6 +134,8 @@ class RollingWriter::Impl {
 
   RollingOptions opt_;
   ClosedCallback on_closed_;
+  mutable std::mutex closed_mutex_;  // closed_files() may be asked from another thread than the writer's
+  std::vector<std::filesystem::path> closed_;
   std::unique_ptr<Writer> writer_;
   std::filesystem::path current_;
   std::uint32_t index_ = 0;
@@ -173,6 +184,9 @@ void RollingWriter::close() {
 }
 std::filesystem::path RollingWriter::current_path() const {
   return impl_->current_path();
+}
+std::vector<std::filesystem::path> RollingWriter::closed_files() const {
+  return impl_->closed_files();
 }
 std::uint32_t RollingWriter::file_count() const {
   return impl_->file_count();

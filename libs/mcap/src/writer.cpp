@@ -373,6 +373,10 @@ WriterStats Writer::stats() const {
 bool Writer::is_open() const {
   return impl_ && impl_->is_open();
 }
+std::vector<std::filesystem::path> Writer::closed_files() const {
+  if (!impl_ || impl_->is_open()) return {};
+  return {impl_->path()};
+}
 
 std::string_view compression_name(Compression compression) {
   switch (compression) {

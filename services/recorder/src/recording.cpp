@@ -7,77 +7,33 @@
 
 namespace vdt::recorder {
 
-// One MCAP writer or a rolling one, behind the calls the recording needs.
-class Recording::Sink {
- public:
-  explicit Sink(const RecordingOptions& o) {
-    std::filesystem::create_directories(o.directory);
-    if (o.split_max_bytes > 0 || o.split_max_duration.count() > 0) {
-      mcap::RollingOptions r;
-      r.directory = o.directory;
-      r.base_name = o.base_name;
-      r.max_file_bytes = o.split_max_bytes;
-      r.max_file_duration = o.split_max_duration;
-      r.writer = o.writer;
-      rolling_ = std::make_unique<mcap::RollingWriter>(r, [this](const mcap::ClosedFile& f) {
-        std::lock_guard lock(closed_mutex_);
-        closed_.push_back(f.path);
-      });
-    } else {
-      const auto path = o.directory / (o.base_name + ".mcap");
-      // A recording is evidence: never overwrite one.
-      if (std::filesystem::exists(path))
-        throw std::runtime_error("recording " + path.string() + " already exists; refusing to overwrite it");
-      single_ = std::make_unique<mcap::Writer>(path.string(), o.writer);
-    }
-  }
-  uint16_t add_schema(const std::string& name, const std::string& text) {
-    return single_ ? single_->add_schema(name, "omgidl", std::string_view(text))
-                   : rolling_->add_schema(name, "omgidl", text);
-  }
-  uint16_t add_channel(uint16_t schema, const std::string& topic, const mcap::KeyValueMap& metadata) {
-    return single_ ? single_->add_channel(schema, topic, "cdr", metadata)
-                   : rolling_->add_channel(schema, topic, "cdr", metadata);
-  }
-  void write(const QueuedSample& s) {
-    if (single_)
-      single_->write(s.channel, s.log_time, s.publish_time, s.data);
-    else
-      rolling_->write(s.channel, s.log_time, s.publish_time, s.data);
-  }
-  void write_metadata(const mcap::Metadata& m) {
-    single_ ? single_->write_metadata(m) : rolling_->write_metadata(m);
-  }
-  void poll() { single_ ? single_->poll() : rolling_->poll(); }
-  void close() {
-    if (single_) {
-      const bool was_open = single_->is_open();
-      single_->close();
-      std::lock_guard lock(closed_mutex_);
-      if (was_open) closed_.push_back(single_->path());
-    } else {
-      rolling_->close();
-    }
-  }
-  std::filesystem::path current_path() const {
-    return single_ ? std::filesystem::path(single_->path()) : rolling_->current_path();
-  }
-  std::vector<std::filesystem::path> closed() const {
-    std::lock_guard lock(closed_mutex_);
-    return closed_;
-  }
+namespace {
 
- private:
-  std::unique_ptr<mcap::Writer> single_;
-  std::unique_ptr<mcap::RollingWriter> rolling_;
-  mutable std::mutex closed_mutex_;
-  std::vector<std::filesystem::path> closed_;
-};
+// The storage of a recording: a rolling writer when a split limit is set, else one file that must not exist
+// yet (a recording is evidence: never overwrite one).
+std::unique_ptr<mcap::RecordWriter> open_storage(const RecordingOptions& o) {
+  std::filesystem::create_directories(o.directory);
+  if (o.split_max_bytes > 0 || o.split_max_duration.count() > 0) {
+    mcap::RollingOptions r;
+    r.directory = o.directory;
+    r.base_name = o.base_name;
+    r.max_file_bytes = o.split_max_bytes;
+    r.max_file_duration = o.split_max_duration;
+    r.writer = o.writer;
+    return std::make_unique<mcap::RollingWriter>(r);
+  }
+  const auto path = o.directory / (o.base_name + ".mcap");
+  if (std::filesystem::exists(path))
+    throw std::runtime_error("recording " + path.string() + " already exists; refusing to overwrite it");
+  return std::make_unique<mcap::Writer>(path.string(), o.writer);
+}
+
+}  // namespace
 
 Recording::Recording(RecordingOptions options) : options_(std::move(options)) {
   if (options_.queue_capacity == 0)
     throw std::invalid_argument("recording: queue capacity must be at least 1");
-  sink_ = std::make_unique<Sink>(options_);
+  sink_ = open_storage(options_);
 }
 
 Recording::~Recording() {
@@ -93,10 +49,10 @@ uint16_t Recording::add_channel(const ChannelSpec& spec) {
   // One schema record per distinct type name.
   auto it = schemas_by_name_.find(spec.schema_name);
   if (it == schemas_by_name_.end())
-    it = schemas_by_name_.emplace(spec.schema_name, sink_->add_schema(spec.schema_name, spec.schema_text))
+    it = schemas_by_name_.emplace(spec.schema_name, sink_->add_schema(spec.schema_name, "omgidl", spec.schema_text))
              .first;
   const uint16_t schema = it->second;
-  const uint16_t id = sink_->add_channel(schema, spec.topic, spec.metadata);
+  const uint16_t id = sink_->add_channel(schema, spec.topic, "cdr", spec.metadata);
   if (id != channels_.size() + 1) throw std::logic_error("recording: unexpected channel id");
   auto c = std::make_unique<Channel>();
   c->topic = spec.topic;
@@ -148,7 +104,7 @@ void Recording::run() {
         stop = stopping_ && batch.empty();
       }
       for (const auto& s : batch) {
-        sink_->write(s);
+        sink_->write(s.channel, s.log_time, s.publish_time, s.data, std::nullopt);
         channels_[s.channel - 1]->written.fetch_add(1, std::memory_order_relaxed);
       }
       batch.clear();
@@ -174,7 +130,7 @@ void Recording::close(const std::vector<mcap::Metadata>& closing_metadata) {
   if (writer_error_) std::rethrow_exception(writer_error_);
   // Samples queued after the writer thread left (none once stopping_ is set) would be here.
   for (const auto& s : queue_) {
-    sink_->write(s);
+    sink_->write(s.channel, s.log_time, s.publish_time, s.data, std::nullopt);
     channels_[s.channel - 1]->written.fetch_add(1, std::memory_order_relaxed);
   }
   queue_.clear();
@@ -193,7 +149,7 @@ std::filesystem::path Recording::current_path() const {
   return sink_->current_path();
 }
 std::vector<std::filesystem::path> Recording::closed_files() const {
-  return sink_->closed();
+  return sink_->closed_files();
 }
 
 size_t Recording::queue_depth() const {

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "vdt/mcap/record_writer.hpp"
 #include "vdt/mcap/records.hpp"
 
 namespace vdt::mcap {
@@ -54,10 +55,10 @@ struct WriterStats {
 // chunks each followed by its MessageIndex records, Metadata and Attachments, then at close() DataEnd
 // (with the CRC of the whole data section), the summary section and the Footer.
 // Nothing is buffered outside the open chunk: a file cut at any byte loses at most that chunk.
-class Writer {
+class Writer final : public RecordWriter {
  public:
   Writer(const std::string& path, WriterOptions options);
-  ~Writer();  // closes the file if close() was not called; errors are swallowed there, call close()
+  ~Writer() override;  // closes the file if close() was not called; errors are swallowed there, call close()
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
   Writer(Writer&&) noexcept;
@@ -66,27 +67,29 @@ class Writer {
   // Returns the new schema's id (1, 2, ... in call order).
   std::uint16_t add_schema(std::string_view name, std::string_view encoding,
                            std::span<const std::uint8_t> data);
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view text);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view text) override;
   // schema_id 0 means "no schema". Returns the new channel's id (1, 2, ... in call order).
   std::uint16_t add_channel(std::uint16_t schema_id, std::string_view topic,
-                            std::string_view message_encoding, const KeyValueMap& metadata = {});
+                            std::string_view message_encoding, const KeyValueMap& metadata = {}) override;
 
   // sequence: the publisher's counter when known; otherwise the writer numbers each channel 1, 2, ...
   void write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time,
-             std::span<const std::uint8_t> data, std::optional<std::uint32_t> sequence = std::nullopt);
-  void write_metadata(const Metadata& metadata);
+             std::span<const std::uint8_t> data, std::optional<std::uint32_t> sequence = std::nullopt) override;
+  void write_metadata(const Metadata& metadata) override;
   void write_attachment(const Attachment& attachment);
 
   // Closes the open chunk if it is older (wall clock) than max_chunk_wall_duration. Cheap; call it often.
-  void poll();
+  void poll() override;
   // Closes the open chunk now (if it holds anything) and applies the sync policy.
-  void flush();
+  void flush() override;
   // Flushes, writes DataEnd, summary and Footer, and closes the file. Further calls do nothing.
-  void close();
+  void close() override;
 
   const std::string& path() const;
   WriterStats stats() const;
   bool is_open() const;
+  std::filesystem::path current_path() const override { return path(); }
+  std::vector<std::filesystem::path> closed_files() const override;
 
  private:
   class Impl;

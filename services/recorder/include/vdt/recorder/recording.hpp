@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "vdt/mcap/record_writer.hpp"
 #include "vdt/mcap/records.hpp"
 #include "vdt/mcap/writer.hpp"
 
@@ -86,7 +87,6 @@ class Recording {
   size_t queue_high_water() const { return high_water_.load(std::memory_order_relaxed); }
 
  private:
-  class Sink;
   struct Channel {
     std::string topic;
     std::atomic<uint64_t> queued{0}, written{0}, overflow{0};
@@ -94,7 +94,7 @@ class Recording {
   void run();
 
   RecordingOptions options_;
-  std::unique_ptr<Sink> sink_;
+  std::unique_ptr<mcap::RecordWriter> sink_;  // one file or a rolling sequence: the recording does not care
   std::vector<std::unique_ptr<Channel>> channels_;  // index = channel id - 1
   std::map<std::string, uint16_t> schemas_by_name_;
   mutable std::mutex mutex_;

@@ -4,18 +4,23 @@
 # report is. With --launch it instead starts the services of a launch file and shows them live on the bus.
 #   deploy/run.sh [--scenario FILE]                      (default config/scenarios/square.yaml)
 #   deploy/run.sh --launch FILE [--duration SECONDS]     (e.g. config/launch/default.launch, 15 s; 0 = until Ctrl-C)
+#   deploy/run.sh --console [--duration SECONDS]         (the system with vr-renderer and the operator console, until
+#                                                         Ctrl-C; fly it from the printed URL, docs/VR_CONSOLE.md)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${VDT_BUILD_DIR:-$root/build}"
 launch=""
 scenario="$root/config/scenarios/square.yaml"
 duration=15
+console=0
+duration_set=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --launch) launch="$2"; shift 2 ;;
     --scenario) scenario="$2"; shift 2 ;;
-    --duration) duration="$2"; shift 2 ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    --duration) duration="$2"; duration_set=1; shift 2 ;;
+    --console) launch="$root/config/launch/console.launch"; console=1; shift ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown argument '$1' (see --help)" >&2; exit 64 ;;
   esac
 done
@@ -74,6 +79,10 @@ while read -r program args; do
 done <"$launch"
 
 sleep 2
+if [ "$console" -eq 1 ]; then
+  [ "$duration_set" -eq 1 ] || duration=0  # the console runs until Ctrl-C unless told otherwise
+  echo; echo "run: operator console: http://127.0.0.1:8080/  (renderer: http://127.0.0.1:8090/stream.mjpg)"
+fi
 echo; echo "== topics and participants on domain $VDT_DOMAIN_ID =="
 "$build/bin/vdt" list --wait 2
 echo; echo "== service health (Ctrl-C to stop) =="

@@ -6,7 +6,7 @@ import { startXr, xrSupported } from './xr.mjs';
 
 const $ = (id) => document.getElementById(id);
 const vdt = window.__vdt = { connected: false, hello: null, state: null, acks: [], refusals: [], events: [],
-                             confirm: null, xr: null, sentInputs: 0 };
+                             confirm: null, xr: null, sentInputs: 0, rtts: [] };
 let ws = null;
 let stream = null;
 
@@ -18,7 +18,7 @@ function send(obj) {
   return false;
 }
 
-const input = new InputController((m) => { if (send(m)) vdt.sentInputs++; }, (m) => {
+const input = vdt.input = new InputController((m) => { if (send(m)) vdt.sentInputs++; }, (m) => {
   const d = $('deadman');
   d.textContent = m.deadman ? 'DEAD-MAN HELD' : 'DEAD-MAN RELEASED';
   d.className = m.deadman ? 'pill warn' : 'pill';
@@ -131,7 +131,11 @@ function connect() {
         $('confirm-dialog').hidden = false;
         break;
       }
-      case 'pong': vdt.rtt = performance.timeOrigin + performance.now() - m.t; break;
+      case 'pong':
+        vdt.rtt = performance.timeOrigin + performance.now() - m.t;
+        vdt.rtts.push(vdt.rtt);
+        if (vdt.rtts.length > 1000) vdt.rtts.shift();
+        break;
     }
   };
 }
@@ -166,5 +170,6 @@ xrSupported().then((ok) => {
     }
   });
 });
-setInterval(() => send({ type: 'ping', t: performance.timeOrigin + performance.now() }), 2000);
+vdt.ping = () => send({ type: 'ping', t: performance.timeOrigin + performance.now() });
+setInterval(vdt.ping, 2000);
 connect();

@@ -136,6 +136,7 @@ std::string RendererService::status_json() const {
                          {"warp_ms", last_warp_ms_},
                          {"encode_ms", last_encode_ms_},
                          {"jpeg_bytes", last_jpeg_bytes_},
+                         {"mean_pipeline_ms", frames_ ? sum_pipeline_ms_ / static_cast<double>(frames_) : 0.0},
                          {"websocket_clients", server_.websocket_clients("/ws")},
                          {"mjpeg_clients", server_.mjpeg_clients()}})
       .dump();
@@ -244,6 +245,7 @@ void RendererService::run() {
     last_warp_ms_ = frame.times.warp_ms;
     last_encode_ms_ = frame.times.encode_ms;
     last_jpeg_bytes_ = frame.jpeg.size();
+    sum_pipeline_ms_ += frame.times.render_ms + frame.times.hud_ms + frame.times.warp_ms + frame.times.encode_ms;
   }
   ctx_.log().info("vr.stopped", {{"frames", frames_}, {"idle_ticks", skipped_idle_}});
 }

@@ -38,6 +38,7 @@ class RendererService {
   std::uint64_t frames_ = 0, skipped_idle_ = 0;
   double last_render_ms_ = 0, last_encode_ms_ = 0, last_hud_ms_ = 0, last_warp_ms_ = 0, fps_ = 0;
   std::size_t last_jpeg_bytes_ = 0;
+  double sum_pipeline_ms_ = 0;  // render + HUD + warp + JPEG, summed over every frame
   std::shared_ptr<const std::string> latest_jpeg_;
   web::Server server_;
   std::unique_ptr<bus::Reader<msg::VehicleState>> twin_reader_, physical_reader_;

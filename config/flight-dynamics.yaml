@@ -3,7 +3,8 @@ flight_dynamics:
   mode: realtime            # or lockstep: as fast as possible (tests, batch runs)
   state_rate_hz: 100
   control_rate_hz: 500      # a multiple of state_rate_hz: states leave on an even grid
-  aerodb: ../build/data/kp2_aerodb.json
+  # The AeroDB comes from aerodb-service over the bus (the one it announces active, or aerodb_id: ID);
+  # aerodb_file: PATH flies a file instead, for a run without aerodb-service.
   gains: control/kp2_gains.yaml
   envelope:
     max_speed_mps: 30

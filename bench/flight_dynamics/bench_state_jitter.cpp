@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   const int domain = std::getenv("VDT_DOMAIN_ID") ? std::atoi(std::getenv("VDT_DOMAIN_ID")) : 92;
   const std::string bin = std::string(VDT_BINARY_DIR) + "/bin/flight-dynamics";
   const std::string cfg = std::string(VDT_BINARY_DIR) + "/bench_state_jitter.yaml";
-  std::ofstream(cfg) << "flight_dynamics:\n  aerodb: " << VDT_BINARY_DIR << "/data/kp2_aerodb.json\n  gains: "
+  std::ofstream(cfg) << "flight_dynamics:\n  aerodb_file: " << VDT_BINARY_DIR << "/data/kp2_aerodb.json\n  gains: "
                      << VDT_SOURCE_DIR << "/config/control/kp2_gains.yaml\n  vehicles:\n    - id: kp2-bench\n";
 
   // Baseline: a plain 100 Hz loop on the steady clock.

@@ -1,3 +1,3 @@
 vdt_add_executable(flight-dynamics
-  SOURCES src/main.cpp src/twin.cpp src/command_check.cpp
-  DEPS vdt::runtime vdt::control vdt::vehicle vdt::aero)
+  SOURCES src/main.cpp
+  DEPS vdt::runtime vdt::twin vdt::aero)

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "vdt/aero/aerodb_io.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/testing/child_process.hpp"
@@ -32,7 +33,7 @@ fs::path write_config(const std::string& extra = "", const std::string& vehicles
   const fs::path dir = fs::path(::testing::TempDir()) / ("fd-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "fd.yaml")
-      << "flight_dynamics:\n  aerodb: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
+      << "flight_dynamics:\n  aerodb_file: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
       << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
       << "\n"
       << extra << "  vehicles:\n"
@@ -256,13 +257,76 @@ TEST_F(FlightDynamics, ASubscriberKilledAndStartedAgainHearsTheTwinEveryTime) {
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
 }
 
+// The AeroDB over the bus: the twin waits until aerodb-service offers it, flies on the active one, swaps on an
+// operator's selection on the ground, refuses it in flight unless forced.
+TEST_F(FlightDynamics, FliesOnTheAeroDbFromAerodbServiceAndSwapsByTheRules) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("fd-bus-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path generated = fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json";
+  const auto handbook = vdt::aero::read_aerodb(generated);
+  std::vector<vdt::aero::Table> tables(handbook.tables().begin(), handbook.tables().end());
+  vdt::aero::write_aerodb(vdt::aero::AeroDb({"kp2-alt", "2.0", "test copy"}, handbook.reference(), std::move(tables)),
+                          dir / "alt.json");
+  fs::copy_file(generated, dir / "kp2.json", fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "aerodb.yaml") << "aerodb:\n  databases:\n    - {path: kp2.json, active: true}\n    - {path: alt.json}\n";
+  std::ofstream(dir / "fd.yaml") << "flight_dynamics:\n  gains: "
+                                 << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
+                                 << "\n  vehicles:\n" << kOneVehicle;
+
+  vdt::testing::ChildProcess fd(vdt::testing::program_path("flight-dynamics"), {"--config", (dir / "fd.yaml").string()});
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_EQ([&] { std::lock_guard lock(mutex_); return count_; }(), 0u) << "no twin state before a database is offered";
+  vdt::testing::ChildProcess aerodb(vdt::testing::program_path("aerodb-service"), {"--config", (dir / "aerodb.yaml").string()});
+  ASSERT_TRUE(eventually([&] { std::lock_guard lock(mutex_); return count_ > 10; }, 20s)) << fd.stderr_text();
+  EXPECT_EQ(std::string(last().aerodb_version().c_str()), "kp2@" + handbook.info().version);
+
+  bus::Writer<msg::AeroDbSelection> select(*participant_, bus::topics::aerodb_selection);
+  ASSERT_TRUE(select.wait_for_readers(1, 10s));
+  auto selection = [&](const std::string& db, bool force) {
+    msg::AeroDbSelection s;
+    s.vehicle_id("kp2-t");
+    s.operator_id("test");
+    s.sequence_number(++sequence_);
+    s.db_id(db);
+    s.force(force);
+    select.write(s);
+    return sequence_;
+  };
+  const auto on_ground = selection("kp2-alt", false);
+  ASSERT_TRUE(eventually([&] { return event_for(on_ground, "aerodb.swapped").has_value(); }, 10s)) << fd.stderr_text();
+  EXPECT_NE(std::string(event_for(on_ground, "aerodb.swapped")->text().c_str()).find("on the ground"), std::string::npos);
+  EXPECT_TRUE(eventually([&] { return std::string(last().aerodb_version().c_str()) == "kp2-alt@2.0"; }, 5s));
+  const auto unknown = selection("kp2-nope", false);
+  EXPECT_TRUE(eventually([&] { return event_for(unknown, "aerodb.selection_rejected").has_value(); }, 10s));
+
+  ASSERT_TRUE(commands_->wait_for_readers(1, 10s));
+  auto takeoff = command(msg::COMMAND_KIND_TAKEOFF);
+  takeoff.takeoff_altitude_m(10);
+  commands_->write(takeoff);
+  ASSERT_TRUE(eventually([&] { return -last().position_ned_m().z() > 3.0; }, 30s));
+  const auto in_flight = selection("kp2", false);
+  ASSERT_TRUE(eventually([&] { return event_for(in_flight, "aerodb.selection_rejected").has_value(); }, 10s));
+  EXPECT_NE(std::string(event_for(in_flight, "aerodb.selection_rejected")->text().c_str()).find("refused in flight"),
+            std::string::npos);
+  EXPECT_EQ(std::string(last().aerodb_version().c_str()), "kp2-alt@2.0");
+  const auto forced = selection("kp2", true);
+  ASSERT_TRUE(eventually([&] { return event_for(forced, "aerodb.swapped").has_value(); }, 10s));
+  EXPECT_TRUE(eventually([&] { return std::string(last().aerodb_version().c_str()) == "kp2@" + handbook.info().version; }, 5s));
+
+  fd.signal(SIGTERM);
+  aerodb.signal(SIGTERM);
+  EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();
+  EXPECT_EQ(aerodb.wait(10s).value_or(-1), 0) << aerodb.stderr_text();
+  fs::remove_all(dir);
+}
+
 TEST(FlightDynamicsConfig, BadConfigurationIsRejected) {
   const fs::path cfg = fs::path(::testing::TempDir()) / "fd-bad.yaml";
-  std::ofstream(cfg) << "flight_dynamics:\n  aerodb: x.json\n  state_rate_hz: 5000\n  vehicles: []\n";
+  std::ofstream(cfg) << "flight_dynamics:\n  aerodb_file: x.json\n  state_rate_hz: 5000\n  vehicles: []\n";
   auto r = vdt::testing::run_program(vdt::testing::program_path("flight-dynamics"), {"--config", cfg.string()});
   EXPECT_EQ(r.exit_code, 78);
   EXPECT_NE(r.err.find("flight_dynamics.state_rate_hz"), std::string::npos) << r.err;
-  std::ofstream(cfg) << "flight_dynamics:\n  aerodb: x.json\n  vehicles: []\n";
+  std::ofstream(cfg) << "flight_dynamics:\n  aerodb_file: x.json\n  vehicles: []\n";
   r = vdt::testing::run_program(vdt::testing::program_path("flight-dynamics"), {"--config", cfg.string()});
   EXPECT_EQ(r.exit_code, 78);
   EXPECT_NE(r.err.find("at least one vehicle"), std::string::npos) << r.err;

@@ -148,11 +148,15 @@ std::string table_enclosing(std::string_view text, std::size_t position) {
   return "";
 }
 
-Table read_table(const Reader& r, const Json& j, std::size_t position) {
+Table read_table(const Reader& r, const Json& j, std::size_t position, int version) {
   const std::string where = "tables[" + std::to_string(position) + "]";
   if (!j.is_object()) r.fail("", where + " must be a JSON object");
   const std::string name = r.string(j, "name", "", where);
-  r.only_keys(j, {"name", "interpolation", "axes", "data"}, name, "the table");
+  if (version >= 2) {
+    r.only_keys(j, {"name", "interpolation", "axes", "data", "variance"}, name, "the table");
+  } else {
+    r.only_keys(j, {"name", "interpolation", "axes", "data"}, name, "the table (format_version 1 has no variance)");
+  }
   const std::string interp = r.string(j, "interpolation", name, "the table");
   Interpolation interpolation = Interpolation::kLinear;
   if (interp == "pchip") {
@@ -180,8 +184,10 @@ Table read_table(const Reader& r, const Json& j, std::size_t position) {
                                      "axis '" + axis_name + "' breakpoints")});
   }
   std::vector<double> data = r.numbers(r.member(j, "data", name, "the table"), name, "data");
+  std::vector<double> variance;
+  if (j.contains("variance")) variance = r.numbers(j["variance"], name, "variance");
   try {
-    return Table(name, std::move(axes), std::move(data), interpolation);
+    return Table(name, std::move(axes), std::move(data), interpolation, std::move(variance));
   } catch (const AeroDbError& e) {
     throw e.in_file(r.source());
   }
@@ -198,15 +204,23 @@ OrderedJson table_json(const Table& t) {
   j["interpolation"] = name(t.interpolation());
   j["axes"] = std::move(axes);
   j["data"] = std::vector<double>(t.data().begin(), t.data().end());
+  if (t.has_variance()) j["variance"] = std::vector<double>(t.variance().begin(), t.variance().end());
   return j;
 }
 
 }  // namespace
 
+int format_version_of(const AeroDb& db) noexcept {
+  for (const auto& t : db.tables())
+    if (t.has_variance()) return 2;
+  return 1;
+}
+
 std::vector<std::uint8_t> canonical_bytes(const AeroDb& db) {
+  const int version = format_version_of(db);
   CanonicalWriter w;
   w.str(kFormatName);
-  w.u64(kFormatVersion);
+  w.u64(static_cast<std::uint64_t>(version));
   w.str(db.info().id);
   w.str(db.info().version);
   w.str(db.info().provenance);
@@ -227,6 +241,10 @@ std::vector<std::uint8_t> canonical_bytes(const AeroDb& db) {
     }
     w.u64(t.data().size());
     for (double x : t.data()) w.f64(x);
+    if (version >= 2) {
+      w.u64(t.variance().size());
+      for (double x : t.variance()) w.f64(x);
+    }
   }
   return w.take();
 }
@@ -238,7 +256,7 @@ std::string content_checksum(const AeroDb& db) {
 std::string serialize_aerodb(const AeroDb& db) {
   OrderedJson j;
   j["format"] = kFormatName;
-  j["format_version"] = kFormatVersion;
+  j["format_version"] = format_version_of(db);
   j["database"] =
       OrderedJson{{"id", db.info().id}, {"version", db.info().version}, {"provenance", db.info().provenance}};
   const auto& ref = db.reference();
@@ -277,10 +295,12 @@ AeroDb parse_aerodb(std::string_view text, const std::string& source) {
   if (format != kFormatName)
     r.fail("", "format is '" + format + "', expected '" + std::string(kFormatName) + "'");
   const Json& version = r.member(j, "format_version", "", "the document");
-  if (!version.is_number_integer() || version.get<std::int64_t>() != kFormatVersion) {
+  if (!version.is_number_integer() || version.get<std::int64_t>() < kOldestFormatVersion ||
+      version.get<std::int64_t>() > kFormatVersion) {
     r.fail("", "unsupported format_version " + version.dump() + " (this reader supports " +
-                   std::to_string(kFormatVersion) + ")");
+                   std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
   }
+  const int format_version = static_cast<int>(version.get<std::int64_t>());
   r.only_keys(j, {"format", "format_version", "database", "reference", "tables", "checksum"}, "",
               "the document");
 
@@ -305,7 +325,7 @@ AeroDb parse_aerodb(std::string_view text, const std::string& source) {
   if (!tables_json.is_array()) r.fail("", "'tables' must be an array");
   std::vector<Table> tables;
   tables.reserve(tables_json.size());
-  for (std::size_t i = 0; i < tables_json.size(); ++i) tables.push_back(read_table(r, tables_json[i], i));
+  for (std::size_t i = 0; i < tables_json.size(); ++i) tables.push_back(read_table(r, tables_json[i], i, format_version));
 
   const Json& checksum = r.member(j, "checksum", "", "the document");
   r.only_keys(checksum, {"algorithm", "value"}, "", "'checksum'");
@@ -319,11 +339,24 @@ AeroDb parse_aerodb(std::string_view text, const std::string& source) {
   } catch (const AeroDbError& e) {
     throw e.in_file(source);
   }
+  if (format_version != format_version_of(*db))
+    r.fail("", "format_version is " + std::to_string(format_version) + " but the content is version " +
+                   std::to_string(format_version_of(*db)) + " (version 2 exactly when a table has a variance)");
   // Checked last, so that a structurally bad file is reported for its actual defect.
   const std::string actual = content_checksum(*db);
   if (stated != actual)
     r.fail("", "checksum mismatch: the file states " + stated + " but the content hashes to " + actual);
   return std::move(*db);
+}
+
+AeroDb parse_aerodb_verified(std::string_view text, const std::string& source, std::string_view expected) {
+  AeroDb db = parse_aerodb(text, source);
+  std::string_view hex = expected;
+  if (hex.substr(0, 7) == "sha256:") hex.remove_prefix(7);
+  const std::string actual = content_checksum(db);
+  if (hex != actual)
+    throw AeroDbError(source, "", "checksum mismatch: announced " + std::string(expected) + " but the content hashes to sha256:" + actual);
+  return db;
 }
 
 AeroDb read_aerodb(const std::filesystem::path& path) {

@@ -72,8 +72,12 @@ AxisLocation locate(std::span<const double> bp, double x) noexcept {
 }
 
 Table::Table(std::string name, std::vector<TableAxis> axes, std::vector<double> data,
-             Interpolation interpolation)
-    : name_(std::move(name)), axes_(std::move(axes)), data_(std::move(data)), interpolation_(interpolation) {
+             Interpolation interpolation, std::vector<double> variance)
+    : name_(std::move(name)),
+      axes_(std::move(axes)),
+      data_(std::move(data)),
+      interpolation_(interpolation),
+      variance_(std::move(variance)) {
   if (axes_.empty() || axes_.size() > kMaxTableRank) {
     throw AeroDbError("", name_,
                       "has " + std::to_string(axes_.size()) + " axes; 1 to " + std::to_string(kMaxTableRank) +
@@ -99,6 +103,17 @@ Table::Table(std::string name, std::vector<TableAxis> axes, std::vector<double> 
   for (std::size_t i = 0; i < data_.size(); ++i) {
     if (!std::isfinite(data_[i])) {
       throw AeroDbError("", name_, "data[" + std::to_string(i) + "] is not finite (NaN or Inf)");
+    }
+  }
+  if (!variance_.empty() && variance_.size() != data_.size()) {
+    throw AeroDbError("", name_,
+                      "variance has " + std::to_string(variance_.size()) + " values but data has " +
+                          std::to_string(data_.size()));
+  }
+  for (std::size_t i = 0; i < variance_.size(); ++i) {
+    if (!std::isfinite(variance_[i]) || variance_[i] < 0.0) {
+      throw AeroDbError("", name_, "variance[" + std::to_string(i) + "] is " + number(variance_[i]) +
+                                       "; a variance is finite and non-negative");
     }
   }
   strides_.assign(axes_.size(), 1);

@@ -1,9 +1,9 @@
-#include "command_check.hpp"
+#include "vdt/twin/command_check.hpp"
 
 #include <cmath>
 #include <sstream>
 
-namespace vdt::flight_dynamics {
+namespace vdt::twin {
 namespace {
 
 bool finite(const msg::Vector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
@@ -59,4 +59,4 @@ std::optional<std::string> check_command(const msg::OperatorCommand& c, const En
   return std::nullopt;
 }
 
-}  // namespace vdt::flight_dynamics
+}  // namespace vdt::twin

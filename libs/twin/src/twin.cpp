@@ -1,4 +1,4 @@
-#include "twin.hpp"
+#include "vdt/twin/twin.hpp"
 
 #include <Eigen/Geometry>
 
@@ -9,7 +9,7 @@
 #include "vdt/control/vtol_transition.hpp"
 #include "vdt/vehicle/state_layout.hpp"
 
-namespace vdt::flight_dynamics {
+namespace vdt::twin {
 namespace {
 
 vehicle::Simulator make_sim(const TwinConfig& c, std::shared_ptr<const aero::AeroDb> aerodb) {
@@ -131,6 +131,26 @@ void Twin::reanchor(const msg::VehicleState& a) {
   if (fc_.armed()) fc_.hold();
 }
 
+void Twin::swap_aerodb(std::shared_ptr<const aero::AeroDb> aerodb, std::string aerodb_version) {
+  auto& model = sim_.model();
+  model.set_aerodb(std::move(aerodb));
+  aerodb_version_ = std::move(aerodb_version);
+  const auto x = sim_.state();
+  Eigen::VectorXd next(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) next[i] = x[static_cast<size_t>(i)];
+  if (on_ground()) {
+    const auto now = dynamics::RigidBodyState::unpack(std::span<const double>(next.data(), 13));
+    auto rest = model.resting_on_ground(now.position_ned.z() - model.resting_on_ground(0.0).position_ned.z());
+    rest.position_ned.x() = now.position_ned.x();
+    rest.position_ned.y() = now.position_ned.y();
+    const double yaw = std::atan2(2.0 * (now.attitude.w() * now.attitude.z() + now.attitude.x() * now.attitude.y()),
+                                  1.0 - 2.0 * (now.attitude.y() * now.attitude.y() + now.attitude.z() * now.attitude.z()));
+    rest.attitude = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * rest.attitude;
+    rest.pack(std::span<double>(next.data(), 13));
+  }
+  sim_.reset(sim_.time(), next);
+}
+
 void Twin::step(double dt) {
   const auto s = estimate();
   sim_.set_inputs(fc_.update(s, dt));
@@ -183,4 +203,4 @@ void Twin::fill(msg::VehicleState& out, int64_t stamp_ns, uint32_t sequence) {
   out.aerodb_version(aerodb_version_);
 }
 
-}  // namespace vdt::flight_dynamics
+}  // namespace vdt::twin

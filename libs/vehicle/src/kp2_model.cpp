@@ -151,4 +151,9 @@ dynamics::RigidBodyState Kp2Model::resting_on_ground(double ground_z_ned) const 
   return s;
 }
 
+void Kp2Model::set_aerodb(std::shared_ptr<const aero::AeroDb> aerodb) {
+  aerodb_ = non_null(std::move(aerodb));
+  aero_reference_from_cg_ = aerodb_->reference().moment_reference_point_m - params_.cg_offset_m;
+}
+
 }  // namespace vdt::vehicle

@@ -1,5 +1,6 @@
 // The databases aerodb-service offers: each configured file validated (format, schema, checksum) and
-// summarised as an announcement; files are re-checked when they change on disk.
+// summarised as an announcement, its bytes kept as they were validated (what is offered is what was checked);
+// files are re-checked when they change on disk.
 #pragma once
 
 #include <filesystem>
@@ -14,20 +15,30 @@ namespace vdt::aerodb_service {
 struct Source {
   std::filesystem::path path;
   bool active = false;
+  bool optional = false;  // a missing file is not offered and not an error (e.g. a database made at build time)
 };
 
-struct Entry {
-  Source source;
+// One validated database: its announcement and the exact bytes that were validated.
+struct Offer {
+  msg::AeroDbAnnouncement announcement;
+  std::string bytes;
+};
+
+struct Inspection {
   std::filesystem::file_time_type mtime{};
   uintmax_t size = 0;
-  std::optional<msg::AeroDbAnnouncement> announcement;  // empty while the file is invalid
-  std::string error;                                    // why the file is invalid
+  bool missing = false;
+  std::optional<Offer> offer;  // empty when the file is missing or invalid
+  std::string error;           // why the file is invalid
 };
 
-// Validates one file; the announcement on success, the loader's error text otherwise.
-Entry inspect(const Source& source);
+// Reads the file once and validates those bytes.
+Inspection inspect(const Source& source);
 
-// True when the file's size or modification time differ from what entry saw.
-bool changed_on_disk(const Entry& entry);
+// True when the file's size, modification time or presence differ from what was seen.
+bool changed_on_disk(const Source& source, const Inspection& seen);
+
+// The content sample of an offer.
+msg::AeroDbContent content_of(const Offer& offer);
 
 }  // namespace vdt::aerodb_service

@@ -14,7 +14,7 @@ void apply_common(Qos& qos, const QosSpec& spec, bool keyed) {
   qos.history().depth = spec.depth;
   auto& limits = qos.resource_limits();
   limits.max_samples_per_instance = spec.depth;
-  limits.max_instances = keyed ? kMaxInstances : 1;
+  limits.max_instances = keyed ? (spec.large_samples ? 64 : kMaxInstances) : 1;
   limits.max_samples = limits.max_instances * spec.depth;
   limits.allocated_samples = std::min(limits.max_samples, 256);
   if (spec.liveliness_lease.count() > 0) {
@@ -24,6 +24,7 @@ void apply_common(Qos& qos, const QosSpec& spec, bool keyed) {
     // Assert three times per lease so that one lost announcement does not end a live writer.
     qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(lease_s / 3.0);
   }
+  if (spec.large_samples) qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
 }
 
 }  // namespace
@@ -32,7 +33,7 @@ dds::DataWriterQos writer_qos(const QosSpec& spec, bool keyed) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   apply_common(qos, spec, keyed);
   // Synchronous publication keeps latency low on this host; large samples would need asynchronous mode.
-  qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  qos.publish_mode().kind = spec.large_samples ? dds::ASYNCHRONOUS_PUBLISH_MODE : dds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
 

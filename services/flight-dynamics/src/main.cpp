@@ -1,39 +1,35 @@
-// flight-dynamics: runs the digital twin of each configured vehicle — the KP-2 model on the AeroDB flown by its
-// own PX4-style autopilot — against the wall clock (realtime) or as fast as it can (lockstep, for tests and
-// batch runs). It takes OperatorCommands, checks each one (finite, known, inside the envelope; a bad one is
-// answered on the Event topic and never applied), takes re-anchor requests from the D2P gateway, and publishes
-// every twin's VehicleState at the state rate.
-#include <algorithm>
-#include <cctype>
-#include <cmath>
+// flight-dynamics: runs the digital twin of each configured vehicle (libs/twin: the KP-2 model on an AeroDB,
+// flown by its own PX4-style autopilot) against the wall clock (realtime) or as fast as it can (lockstep, for
+// tests and batch runs). The AeroDB comes over the bus from aerodb-service (its content, verified against the
+// announced checksum), so a twin on any host flies on it; `aerodb_file` is for stand-alone runs. This file is
+// wiring: what arrives goes to the Fleet on the stepping thread, what the Fleet hands out goes to the bus.
 #include <deque>
-#include <map>
 #include <mutex>
-#include <numbers>
 
-#include "command_check.hpp"
-#include "twin.hpp"
 #include "vdt/aero/aerodb_io.hpp"
+#include "vdt/aero/error.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/control/gains.hpp"
 #include "vdt/runtime/health.hpp"
 #include "vdt/runtime/service.hpp"
+#include "vdt/twin/fleet.hpp"
 #include "vdt/vehicle/load_parameters.hpp"
 
 namespace {
-namespace fd = vdt::flight_dynamics;
 namespace msg = vdt::msg;
+namespace tw = vdt::twin;
 
 struct Config {
   bool lockstep = false;
   double state_rate_hz = 100.0;
   double control_rate_hz = 500.0;  // a multiple of the 100 Hz state rate, so states leave on a 10 ms grid
-  double duration_s = 0.0;  // 0: until stopped
-  std::filesystem::path aerodb;
+  double duration_s = 0.0;         // 0: until stopped
+  std::optional<std::filesystem::path> aerodb_file;  // stand-alone: fly on this file, not on the bus's
+  std::string aerodb_id;                             // from the bus: this database (empty: the active one)
   std::optional<std::filesystem::path> gains;
-  fd::Envelope envelope;
-  std::vector<fd::TwinConfig> vehicles;
+  tw::Envelope envelope;
+  std::vector<tw::TwinConfig> vehicles;
 };
 
 Config read_config(const vdt::config::Node& root) {
@@ -44,7 +40,12 @@ Config read_config(const vdt::config::Node& root) {
   c.control_rate_hz = s.get_in("control_rate_hz", 50, 2000, c.control_rate_hz);
   if (c.control_rate_hz < c.state_rate_hz) s.child("control_rate_hz").fail("must be at least state_rate_hz");
   c.duration_s = s.get_in("duration_s", 0, 1e6, 0.0);
-  c.aerodb = s.get_path("aerodb");
+  if (s.has("aerodb")) s.child("aerodb").fail("the AeroDB now comes from aerodb-service over the bus: remove this key "
+                                              "(or name a file for a stand-alone run with aerodb_file)");
+  if (s.has("aerodb_file")) c.aerodb_file = s.get_path("aerodb_file");
+  c.aerodb_id = s.get<std::string>("aerodb_id", "");
+  if (c.aerodb_id.size() > 64) s.child("aerodb_id").fail("a database id has at most 64 characters");
+  if (c.aerodb_file && !c.aerodb_id.empty()) s.child("aerodb_id").fail("give aerodb_file or aerodb_id, not both");
   if (s.has("gains")) c.gains = s.get_path("gains");
   if (auto e = s.find("envelope")) {
     c.envelope.max_speed_mps = e->get_in("max_speed_mps", 0.1, 100, c.envelope.max_speed_mps);
@@ -54,7 +55,7 @@ Config read_config(const vdt::config::Node& root) {
     c.envelope.max_yaw_rate_radps = e->get_in("max_yaw_rate_radps", 0.01, 10, c.envelope.max_yaw_rate_radps);
   }
   for (const auto& v : s.child("vehicles").elements()) {
-    fd::TwinConfig t;
+    tw::TwinConfig t;
     t.id = v.get<std::string>("id");
     if (t.id.empty() || t.id.size() > 32) v.child("id").fail("a vehicle id has 1 to 32 characters");
     for (const auto& other : c.vehicles)
@@ -77,10 +78,34 @@ Config read_config(const vdt::config::Node& root) {
   return c;
 }
 
-struct Pending {
+// What arrived from the bus since the last step; verified databases are parsed on the reader's thread, so the
+// stepping thread only swaps pointers.
+struct Inbox {
   std::mutex mutex;
   std::deque<msg::OperatorCommand> commands;
   std::deque<msg::VehicleState> reanchors;
+  std::deque<msg::AeroDbSelection> selections;
+  std::deque<tw::VerifiedAeroDb> databases;
+  std::deque<std::string> active;
+  std::deque<std::string> withdrawn;
+};
+
+class BusOutput : public tw::FleetOutput {
+ public:
+  BusOutput(vdt::runtime::ServiceContext& ctx, vdt::bus::Writer<msg::VehicleState>& states) : ctx_(ctx), states_(states) {}
+  void state(const msg::VehicleState& s) override { states_.write(s); }
+  void event(msg::Severity severity, const std::string& code, const std::string& text, const std::string& vehicle,
+             std::uint32_t sequence) override {
+    if (severity >= msg::SEVERITY_WARNING)
+      ctx_.log().warn(code, {{"vehicle", vehicle}, {"sequence", sequence}, {"reason", text}});
+    else
+      ctx_.log().info(code, {{"vehicle", vehicle}, {"text", text}});
+    ctx_.event(severity, code, text, vehicle, sequence);
+  }
+
+ private:
+  vdt::runtime::ServiceContext& ctx_;
+  vdt::bus::Writer<msg::VehicleState>& states_;
 };
 
 }  // namespace
@@ -99,122 +124,121 @@ int main(int argc, char** argv) {
     config.lockstep = config.lockstep || lockstep_flag;
   };
   service.run = [&](vdt::runtime::ServiceContext& ctx) {
-    auto db = std::make_shared<const vdt::aero::AeroDb>(vdt::aero::read_aerodb(config.aerodb));
-    const std::string db_version = db->info().id + "@" + db->info().version;
-    const auto gains = config.gains ? vdt::control::load_control_gains_file(*config.gains) : vdt::control::ControlGains{};
-    std::map<std::string, std::unique_ptr<fd::Twin>> twins;
-    for (const auto& v : config.vehicles) twins.emplace(v.id, std::make_unique<fd::Twin>(v, db, gains, db_version));
+    tw::FleetConfig fc;
+    fc.vehicles = config.vehicles;
+    fc.envelope = config.envelope;
+    fc.gains = config.gains ? vdt::control::load_control_gains_file(*config.gains) : vdt::control::ControlGains{};
+    fc.control_rate_hz = config.control_rate_hz;
+    fc.state_rate_hz = config.state_rate_hz;
+    fc.aerodb_id = config.aerodb_id;
 
-    Pending pending;
     vdt::bus::Writer<msg::VehicleState> states(ctx.bus(), vdt::bus::topics::twin_state);
+    BusOutput output(ctx, states);
+    tw::Fleet fleet(fc, output);
+    if (config.aerodb_file) {
+      auto db = std::make_shared<const vdt::aero::AeroDb>(vdt::aero::read_aerodb(*config.aerodb_file));
+      const std::string id = db->info().id;
+      fleet.offer({db, "sha256:" + vdt::aero::content_checksum(*db)});
+      fleet.set_active(id);
+    }
+
+    Inbox inbox;
+    auto push = [&](auto& queue, auto value) {
+      std::lock_guard lock(inbox.mutex);
+      queue.push_back(std::move(value));
+    };
     vdt::bus::Reader<msg::OperatorCommand> commands(
         ctx.bus(), vdt::bus::topics::operator_command, [&](const msg::OperatorCommand& c, const vdt::bus::SampleMeta& m) {
-          if (!m.valid_data) return;
-          std::lock_guard lock(pending.mutex);
-          pending.commands.push_back(c);
+          if (m.valid_data) push(inbox.commands, c);
         });
     vdt::bus::Reader<msg::VehicleState> reanchors(
         ctx.bus(), vdt::bus::topics::twin_reanchor, [&](const msg::VehicleState& s, const vdt::bus::SampleMeta& m) {
-          if (!m.valid_data) return;
-          std::lock_guard lock(pending.mutex);
-          pending.reanchors.push_back(s);
+          if (m.valid_data) push(inbox.reanchors, s);
         });
-
-    // (vehicle, operator) -> (sequence, stamp) of the last command applied: a repeat of it is a duplicate. A
-    // lower sequence is taken as an operator tool restarted, not refused.
-    std::map<std::pair<std::string, std::string>, std::pair<uint32_t, int64_t>> last_applied;
-    auto reject = [&](const msg::OperatorCommand& c, const std::string& why) {
-      ctx.log().warn("command.rejected", {{"vehicle", std::string(c.vehicle_id().c_str())},
-                                          {"sequence", c.sequence_number()}, {"reason", why}});
-      ctx.event(msg::SEVERITY_WARNING, "command.rejected", why, c.vehicle_id().c_str(), c.sequence_number());
-    };
-    auto handle = [&](const msg::OperatorCommand& c) {
-      auto it = twins.find(c.vehicle_id().c_str());
-      if (it == twins.end()) return reject(c, std::string("no twin named '") + c.vehicle_id().c_str() + "'");
-      const auto key = std::make_pair(std::string(c.vehicle_id().c_str()), std::string(c.operator_id().c_str()));
-      if (auto last = last_applied.find(key);
-          last != last_applied.end() && last->second == std::make_pair(c.sequence_number(), c.stamp_ns()))
-        return reject(c, "duplicate of command " + std::to_string(c.sequence_number()) + " already applied");
-      if (auto why = fd::check_command(c, config.envelope)) return reject(c, *why);
-      if (auto why = it->second->apply(c)) return reject(c, *why);
-      last_applied[key] = {c.sequence_number(), c.stamp_ns()};
-      ctx.event(msg::SEVERITY_INFO, "command.accepted",
-                std::string(msg::reflect::enum_name(c.kind())), c.vehicle_id().c_str(), c.sequence_number());
-    };
+    vdt::bus::Reader<msg::AeroDbSelection> selections(
+        ctx.bus(), vdt::bus::topics::aerodb_selection, [&](const msg::AeroDbSelection& s, const vdt::bus::SampleMeta& m) {
+          if (m.valid_data) push(inbox.selections, s);
+        });
+    std::optional<vdt::bus::Reader<msg::AeroDbContent>> contents;
+    std::optional<vdt::bus::Reader<msg::AeroDbAnnouncement>> announcements;
+    if (!config.aerodb_file) {
+      contents.emplace(ctx.bus(), vdt::bus::topics::aerodb_content,
+                       [&](const msg::AeroDbContent& c, const vdt::bus::SampleMeta& m) {
+                         if (!m.valid_data) return;
+                         const std::string source = "aerodb-service:" + std::string(c.db_id().c_str());
+                         try {
+                           const std::string_view bytes(reinterpret_cast<const char*>(c.bytes().data()), c.bytes().size());
+                           auto db = std::make_shared<const vdt::aero::AeroDb>(
+                               vdt::aero::parse_aerodb_verified(bytes, source, c.checksum().c_str()));
+                           if (db->info().id != c.db_id().c_str())
+                             throw vdt::aero::AeroDbError(source, "", "the content is database '" + db->info().id + "'");
+                           push(inbox.databases, tw::VerifiedAeroDb{db, c.checksum().c_str()});
+                         } catch (const std::exception& e) {
+                           ctx.log().error("aerodb.rejected", {{"db", std::string(c.db_id().c_str())}, {"reason", e.what()}});
+                           ctx.event(msg::SEVERITY_ERROR, "aerodb.rejected", e.what());
+                         }
+                       });
+      announcements.emplace(ctx.bus(), vdt::bus::topics::aerodb,
+                            [&](const msg::AeroDbAnnouncement& a, const vdt::bus::SampleMeta& m) {
+                              if (m.valid_data && a.active()) push(inbox.active, std::string(a.db_id().c_str()));
+                              if (!m.valid_data && m.instance_state == vdt::bus::InstanceState::Disposed)
+                                push(inbox.withdrawn, std::string(a.db_id().c_str()));
+                            });
+      ctx.set_health(msg::SERVICE_STATE_STARTING, "waiting for " + fleet.waiting_for());
+    }
 
     const double dt = 1.0 / config.control_rate_hz;
-    const double state_period = 1.0 / config.state_rate_hz;
-    double next_state_time = 0.0;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
     auto next = std::chrono::steady_clock::now();
-    uint64_t tick = 0;
-    uint32_t sequence = 0;
-    // Every VTOL phase change is an Event, the end of a back transition with why it ended (slow enough, or
-    // the VT_B_TRANS_DUR timeout): the flight-test question after every transition.
-    std::map<std::string, vdt::control::VtolState> vtol_states;
-    auto report_vtol_change = [&](const fd::Twin& twin) {
-      const auto& st = twin.autopilot();
-      auto [it, fresh] = vtol_states.try_emplace(twin.id(), st.vtol_state);
-      if (fresh || it->second == st.vtol_state) return;
-      std::string text = std::string(vdt::control::name(it->second)) + " -> " + std::string(vdt::control::name(st.vtol_state));
-      if (it->second == vdt::control::VtolState::kTransitionToMc && st.vtol_state == vdt::control::VtolState::kMultirotor)
-        text += ": back transition ended on " + std::string(vdt::control::name(st.back_transition_end)) + " after " +
-                std::to_string(st.back_transition_s) + " s";
-      std::string code = "vtol." + std::string(vdt::control::name(st.vtol_state));
-      std::transform(code.begin(), code.end(), code.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-      ctx.event(msg::SEVERITY_INFO, code, text, twin.id());
-      it->second = st.vtol_state;
-    };
     uint64_t overruns = 0;
+    bool was_started = fleet.started();
     std::deque<std::chrono::steady_clock::time_point> recent_overruns;
-    msg::VehicleState sample;
     while (!ctx.stop().stop_requested()) {
-      std::deque<msg::OperatorCommand> cmds;
-      std::deque<msg::VehicleState> anchors;
+      Inbox now;
       {
-        std::lock_guard lock(pending.mutex);
-        cmds.swap(pending.commands);
-        anchors.swap(pending.reanchors);
+        std::lock_guard lock(inbox.mutex);
+        now.commands.swap(inbox.commands);
+        now.reanchors.swap(inbox.reanchors);
+        now.selections.swap(inbox.selections);
+        now.databases.swap(inbox.databases);
+        now.active.swap(inbox.active);
+        now.withdrawn.swap(inbox.withdrawn);
       }
-      for (const auto& c : cmds) handle(c);
-      for (const auto& a : anchors)
-        if (auto it = twins.find(a.vehicle_id().c_str()); it != twins.end()) {
-          it->second->reanchor(a);
-          ctx.event(msg::SEVERITY_NOTICE, "twin.reanchored", "twin moved onto the aircraft's state", it->first);
-        }
-      for (auto& [id, twin] : twins) {
-        twin->step(dt);
-        report_vtol_change(*twin);
+      for (const auto& d : now.databases) fleet.offer(d);
+      for (const auto& a : now.active) fleet.set_active(a);
+      for (const auto& w : now.withdrawn) fleet.withdraw(w);
+      for (const auto& s : now.selections) fleet.select(s);
+      for (const auto& c : now.commands) fleet.command(c);
+      for (const auto& a : now.reanchors) fleet.reanchor(a);
+      if (fleet.started() != was_started) {
+        was_started = true;
+        ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
+        next = std::chrono::steady_clock::now();
       }
-      ++tick;
-      // Publish on the state clock, not every n-th step, so 100 Hz stays 100 Hz whatever the control rate.
-      if (static_cast<double>(tick) * dt + 1e-9 >= next_state_time) {
-        next_state_time += state_period;
-        ++sequence;
-        const int64_t now = vdt::runtime::wall_clock_ns();
-        for (auto& [id, twin] : twins) {
-          twin->fill(sample, now, sequence);
-          states.write(sample);
-        }
+      if (!fleet.started()) {
+        // Nothing to fly yet: wait for the database without spinning.
+        ctx.stop().wait_for(std::chrono::milliseconds(20));
+        continue;
       }
-      if (config.duration_s > 0 && static_cast<double>(tick) * dt >= config.duration_s) break;
+      fleet.step(vdt::runtime::wall_clock_ns());
+      if (config.duration_s > 0 && fleet.time_s() >= config.duration_s) break;
       if (!config.lockstep) {
         next += period;
-        const auto now = std::chrono::steady_clock::now();
+        const auto t = std::chrono::steady_clock::now();
         // Far behind (a stall of the machine): start again from now rather than racing to catch up. One stall
         // is logged; only repeated stalls make the twin DEGRADED, which stops the D2P gateway forwarding it.
-        if (now > next + std::max<std::chrono::steady_clock::duration>(10 * period, std::chrono::milliseconds(100))) {
+        if (t > next + std::max<std::chrono::steady_clock::duration>(10 * period, std::chrono::milliseconds(100))) {
           ++overruns;
-          recent_overruns.push_back(now);
-          while (!recent_overruns.empty() && now - recent_overruns.front() > std::chrono::seconds(10))
+          recent_overruns.push_back(t);
+          while (!recent_overruns.empty() && t - recent_overruns.front() > std::chrono::seconds(10))
             recent_overruns.pop_front();
-          ctx.log().warn("twin.overrun", {{"behind_ms", std::chrono::duration<double, std::milli>(now - next).count()},
+          ctx.log().warn("twin.overrun", {{"behind_ms", std::chrono::duration<double, std::milli>(t - next).count()},
                                           {"total", overruns}});
           if (recent_overruns.size() >= 3)
             ctx.set_health(msg::SERVICE_STATE_DEGRADED, "the twin could not keep up with the wall clock (" +
                                                             std::to_string(recent_overruns.size()) + " stalls in 10 s)");
-          next = now;
-        } else if (!recent_overruns.empty() && now - recent_overruns.back() > std::chrono::seconds(10)) {
+          next = t;
+        } else if (!recent_overruns.empty() && t - recent_overruns.back() > std::chrono::seconds(10)) {
           recent_overruns.clear();
           ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
         }

@@ -182,10 +182,65 @@ TEST(AeroIo, RejectsAShapeMismatch) {
 }
 
 TEST(AeroIo, RejectsAnUnknownFormatVersion) {
-  expect_rejected([](Json& j) { j["format_version"] = 2; },
-                  "unsupported format_version 2 (this reader supports 1)", "");
+  expect_rejected([](Json& j) { j["format_version"] = 3; },
+                  "unsupported format_version 3 (this reader supports 1 to 2)", "");
+  expect_rejected([](Json& j) { j["format_version"] = 0; }, "unsupported format_version 0", "");
   expect_rejected([](Json& j) { j["format_version"] = "1"; }, "unsupported format_version \"1\"", "");
   expect_rejected([](Json& j) { j["format"] = "jsbsim"; }, "format is 'jsbsim', expected 'vdt-aerodb'", "");
+}
+
+// The same database with a variance beside the data of one table: version 2.
+AeroDb with_variance(const AeroDb& db, const std::string& table, double scale) {
+  std::vector<Table> tables;
+  for (const auto& t : db.tables()) {
+    std::vector<double> variance;
+    if (t.name() == table)
+      for (std::size_t i = 0; i < t.data().size(); ++i) variance.push_back(scale * static_cast<double>(i));
+    tables.emplace_back(t.name(), t.axes(), std::vector<double>(t.data().begin(), t.data().end()),
+                        t.interpolation(), std::move(variance));
+  }
+  return AeroDb(db.info(), db.reference(), std::move(tables));
+}
+
+TEST(AeroIo, VarianceRoundTripsAsVersion2AndIsCoveredByTheChecksum) {
+  const AeroDb plain = make_test_db();
+  const AeroDb db = with_variance(plain, "Cm_0", 1e-6);
+  EXPECT_EQ(format_version_of(plain), 1);
+  EXPECT_EQ(format_version_of(db), 2);
+  const std::string text = serialize_aerodb(db);
+  EXPECT_EQ(Json::parse(text)["format_version"], 2);
+  const AeroDb back = parse_aerodb(text, "v2");
+  const Table* t = back.find(*parse_table_name("Cm_0"));
+  ASSERT_NE(t, nullptr);
+  ASSERT_TRUE(t->has_variance());
+  EXPECT_TRUE(bitwise_equal(t->variance(), db.find(*parse_table_name("Cm_0"))->variance()));
+  EXPECT_EQ(serialize_aerodb(back), text);
+  // A change of one variance changes the checksum; the version-1 checksum of a plain database is unchanged.
+  EXPECT_NE(content_checksum(with_variance(plain, "Cm_0", 2e-6)), content_checksum(db));
+  EXPECT_NE(content_checksum(db), content_checksum(plain));
+}
+
+TEST(AeroIo, RejectsAVarianceThatDoesNotFitItsVersionOrItsTable) {
+  // Version 1 has no variance key.
+  expect_rejected([](Json& j) { table_named(j, "CL_0")["variance"] = table_named(j, "CL_0")["data"]; },
+                  "unknown key 'variance'", "CL_0");
+  const std::string v2 = serialize_aerodb(with_variance(make_test_db(), "CL_0", 1e-4));
+  auto parse_edited = [&](const std::function<void(Json&)>& edit, const std::string& reason, const std::string& table) {
+    Json j = Json::parse(v2);
+    edit(j);
+    try {
+      (void)parse_aerodb(j.dump(1), "v2.json");
+      FAIL() << "accepted a file that should fail with '" << reason << "'";
+    } catch (const AeroDbError& e) {
+      EXPECT_EQ(e.table(), table) << e.what();
+      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
+    }
+  };
+  parse_edited([](Json& j) { table_named(j, "CL_0")["variance"].erase(0); }, "variance has", "CL_0");
+  parse_edited([](Json& j) { table_named(j, "CL_0")["variance"][1] = -1.0; }, "variance[1] is -1", "CL_0");
+  parse_edited([](Json& j) { table_named(j, "CL_0").erase("variance"); },
+               "format_version is 2 but the content is version 1", "");
+  parse_edited([](Json& j) { table_named(j, "CL_0")["variance"][2] = 0.5; }, "checksum mismatch", "");
 }
 
 TEST(AeroIo, RejectsAChecksumMismatch) {

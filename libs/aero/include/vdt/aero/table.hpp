@@ -48,15 +48,19 @@ class Table {
     bool non_finite = false;
   };
 
-  // Validates everything it is given and throws AeroDbError naming the table and the defect.
+  // Validates everything it is given and throws AeroDbError naming the table and the defect. `variance`,
+  // empty or one value per data point: how uncertain each value is (for a fused table, the kriging MSE), in
+  // the squared unit of the data; finite and non-negative.
   Table(std::string name, std::vector<TableAxis> axes, std::vector<double> data,
-        Interpolation interpolation = Interpolation::kLinear);
+        Interpolation interpolation = Interpolation::kLinear, std::vector<double> variance = {});
 
   const std::string& name() const noexcept { return name_; }
   std::size_t rank() const noexcept { return axes_.size(); }
   const TableAxis& axis(std::size_t d) const { return axes_.at(d); }
   const std::vector<TableAxis>& axes() const noexcept { return axes_; }
   std::span<const double> data() const noexcept { return data_; }
+  std::span<const double> variance() const noexcept { return variance_; }
+  bool has_variance() const noexcept { return !variance_.empty(); }
   Interpolation interpolation() const noexcept { return interpolation_; }
 
   // coords[d] is the coordinate along axis d; a wrong count throws std::invalid_argument.
@@ -74,6 +78,7 @@ class Table {
   std::vector<TableAxis> axes_;
   std::vector<double> data_;
   Interpolation interpolation_;
+  std::vector<double> variance_;
   std::vector<std::size_t> strides_;
 };
 

@@ -7,7 +7,7 @@
 
 #include "vdt/msg/reflect.hpp"
 
-namespace vdt::flight_dynamics {
+namespace vdt::twin {
 
 struct Envelope {
   double max_speed_mps = 30.0;        // any commanded velocity or waypoint speed
@@ -20,4 +20,4 @@ struct Envelope {
 // The reason the command must be rejected, or nothing when it may be applied.
 std::optional<std::string> check_command(const msg::OperatorCommand& c, const Envelope& envelope);
 
-}  // namespace vdt::flight_dynamics
+}  // namespace vdt::twin

@@ -14,7 +14,7 @@
 #include "vdt/propulsion/control_surfaces.hpp"
 #include "vdt/vehicle/simulator.hpp"
 
-namespace vdt::flight_dynamics {
+namespace vdt::twin {
 
 struct TwinConfig {
   std::string id;
@@ -35,9 +35,17 @@ class Twin {
   // actuator and battery states, and holds there.
   void reanchor(const msg::VehicleState& aircraft);
   void step(double dt);
+  // Flies on another database from the next step on. On the ground the resting state is solved again with
+  // the new model (position and heading kept); in flight the integrator restarts from the current state, as
+  // the right-hand side changed. The caller decides whether an in-flight swap is allowed.
+  void swap_aerodb(std::shared_ptr<const aero::AeroDb> aerodb, std::string aerodb_version);
+  bool on_ground() const { return fc_.landed() && !fc_.armed(); }
+  const std::string& aerodb_version() const { return aerodb_version_; }
   void fill(msg::VehicleState& out, int64_t stamp_ns, uint32_t sequence);
   const std::string& id() const { return config_.id; }
   const control::ControllerStatus& autopilot() const { return fc_.status(); }
+  // Telemetry of the model at the current state (aerodynamic and propulsive loads, air data).
+  const vehicle::Kp2Outputs& outputs() { return sim_.outputs(); }
 
  private:
   control::VehicleState estimate();
@@ -51,4 +59,4 @@ class Twin {
   Eigen::Vector3d acceleration_ = Eigen::Vector3d::Zero();
 };
 
-}  // namespace vdt::flight_dynamics
+}  // namespace vdt::twin

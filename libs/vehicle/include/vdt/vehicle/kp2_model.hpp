@@ -103,6 +103,8 @@ class Kp2Model {
   const propulsion::ControlSurfaceSystem& surfaces() const { return surfaces_; }
   const aero::AeroDb& aerodb() const { return *aerodb_; }
   const std::shared_ptr<const aero::AeroDb>& aerodb_ptr() const { return aerodb_; }
+  // Flies on another database from the next derivative evaluation on (a live swap); not null.
+  void set_aerodb(std::shared_ptr<const aero::AeroDb> aerodb);
   // Anchors are discrete states: the Simulator updates them between integrator calls.
   dynamics::GroundContact& contact() { return contact_; }
   const dynamics::GroundContact& contact() const { return contact_; }

@@ -19,6 +19,9 @@ struct QosSpec {
   Durability durability;
   int32_t depth;                              // KEEP_LAST depth per instance
   std::chrono::milliseconds liveliness_lease;  // 0 = infinite
+  // Samples of megabytes: published asynchronously (fragmented) and stored in history sized per sample, not
+  // preallocated at the type's maximum.
+  bool large_samples = false;
 };
 
 // Fleet sizing for keyed topics: Fast DDS keeps only 10 instances by default and drops the rest silently.
@@ -40,6 +43,10 @@ inline constexpr QosSpec kHealthQos{"health", Reliability::Reliable, Durability:
 // Events: an ordered log; a late joiner gets the most recent ones.
 inline constexpr QosSpec kEventQos{"event", Reliability::Reliable, Durability::TransientLocal, 100,
                                    std::chrono::milliseconds(0)};
+
+// Documents of up to megabytes (an AeroDB's content): the latest per key to every joiner, sent in fragments.
+inline constexpr QosSpec kDocumentQos{"document", Reliability::Reliable, Durability::TransientLocal, 1,
+                                      std::chrono::milliseconds(0), true};
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const QosSpec& spec, bool keyed);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosSpec& spec, bool keyed);

@@ -39,6 +39,12 @@ inline constexpr Topic<msg::Event> event{"vdt/system/event", kEventQos,
                                          "warnings, rejected commands and notable happenings"};
 inline constexpr Topic<msg::AeroDbAnnouncement> aerodb{"vdt/aerodb/announcement", kStatusQos,
                                                        "aerodynamic databases on offer, from aerodb-service"};
+inline constexpr Topic<msg::AeroDbContent> aerodb_content{"vdt/aerodb/content", kDocumentQos,
+                                                          "content of each database on offer, from aerodb-service"};
+inline constexpr Topic<msg::AeroDbSelection> aerodb_selection{"vdt/aerodb/selection", kCommandQos,
+                                                              "operator requests to fly a twin on another database"};
+inline constexpr Topic<msg::TrainingRequest> training_request{"vdt/surrogate/training_request", kCommandQos,
+                                                              "requests for surrogate-trainer jobs"};
 inline constexpr Topic<msg::TrainingProgress> training_progress{"vdt/surrogate/training_progress", kStatusQos,
                                                                 "progress of surrogate-trainer jobs"};
 }  // namespace topics
@@ -56,6 +62,9 @@ void for_each_topic(F&& f) {
   f(topics::service_health);
   f(topics::event);
   f(topics::aerodb);
+  f(topics::aerodb_content);
+  f(topics::aerodb_selection);
+  f(topics::training_request);
   f(topics::training_progress);
 }
 

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Long libFuzzer runs of every parser target (docs/FUZZING.md): builds the targets with clang and
+# AddressSanitizer in build-fuzz/, then runs each for RUNS inputs (default 10 million) from the suite's seeds,
+# with a per-input timeout (a hang is a failure) and leak detection on. Exit status: non-zero if any target
+# found a crash, a leak, a timeout or a violated invariant (the input is saved as build-fuzz/fuzz/<target>-crash-*).
+#
+#   tests/fuzz/long-run.sh [RUNS] [target ...]      targets: mavlink_parser mcap_reader mcap_recover aerodb
+#                                                            yaml_config scenario_file (default: all)
+# Needs: clang++ (Debian: clang-14), the project's build dependencies. Runs on one core per target, in turn.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+runs=${1:-10000000}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(mavlink_parser mcap_reader mcap_recover aerodb yaml_config scenario_file)
+build=${VDT_FUZZ_BUILD:-$root/build-fuzz}
+
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDT_FUZZ=ON \
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DVDT_WITH_BUS=OFF >/dev/null
+ninja -C "$build" $(printf '%s_fuzz ' "${targets[@]}")
+
+# Seeds: the shipped YAML files for the text parsers; MCAP and AeroDB seeds are written by the corpus test's
+# generator when present, else libFuzzer starts from nothing (it still finds the magic by itself).
+seeds=$build/fuzz/seeds
+mkdir -p "$seeds/yaml_config" "$seeds/scenario_file" "$seeds/mcap_reader" "$seeds/mcap_recover" "$seeds/aerodb" \
+         "$seeds/mavlink_parser"
+cp "$root"/config/*.yaml "$root"/config/vehicles/*.yaml "$seeds/yaml_config/"
+cp "$root"/config/scenarios/*.yaml "$seeds/scenario_file/"
+
+export VDT_FUZZ_SCRATCH=${VDT_FUZZ_SCRATCH:-/dev/shm}
+status=0
+for t in "${targets[@]}"; do
+  corpus=$build/fuzz/corpus/$t
+  mkdir -p "$corpus"
+  echo "== $t: $runs inputs"
+  start=$(date +%s)
+  if ! ASAN_OPTIONS=detect_leaks=1 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 -rss_limit_mb=2048 \
+        -artifact_prefix="$build/fuzz/$t-crash-" -print_final_stats=1 "$corpus" "$seeds/$t" \
+        2>"$build/fuzz/$t.log"; then
+    echo "   FAILED: see $build/fuzz/$t.log"; status=1
+  fi
+  echo "   $(( $(date +%s) - start )) s; $(grep -E 'stat::number_of_executed_units' "$build/fuzz/$t.log" || true)"
+done
+exit $status

@@ -19,4 +19,7 @@ add_subdirectory(control)
 if(VDT_WITH_BUS)
   add_subdirectory(d2p)
 endif()
+if(VDT_WITH_BUS)
+  add_subdirectory(bus_security)  # DDS Security cost, discovery with and without the discovery server
+endif()
 add_subdirectory(render)

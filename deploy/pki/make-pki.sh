@@ -8,7 +8,7 @@
 #   - one permissions document per identity (least privilege: deploy/pki/grants.txt), signed the same way;
 #   - secure_profiles.xml: a Fast DDS participant profile per identity, vdt.secure.<service>.<host>.
 # Usage: make-pki.sh OUT_DIR [--transport localhost|site] [--governance auth|payload|submessage]
-#                            [--identities FILE] [--days N]
+#                            [--identities FILE] [--grants FILE] [--days N]
 # Keys are written with mode 600 and the directory with 700. Running it again into the same OUT_DIR fails:
 # a PKI is made once (remove the directory to start again).
 set -euo pipefail
@@ -24,6 +24,7 @@ while [ $# -gt 0 ]; do
     --transport) transport="$2"; shift 2 ;;
     --governance) governance="$2"; shift 2 ;;
     --identities) identities="$2"; shift 2 ;;
+    --grants) grants="$2"; shift 2 ;;
     --days) days="$2"; shift 2 ;;
     -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     -*) echo "make-pki: unknown option $1" >&2; exit 64 ;;
@@ -167,10 +168,10 @@ PERM
       echo "      <allow_rule>"
       echo "        <domains><id_range><min>0</min><max>232</max></id_range></domains>"
       if [ -n "$pub" ]; then
-        echo "        <publish>"; echo "          <topics>"; topic_list "$pub" | sed 's/^  //'; echo "          </topics>"
+        echo "        <publish>"; echo "          <topics>"; topic_list "$pub" | sed 's/^  //'; echo "          </topics>"; echo "        </publish>"
       fi
       if [ -n "$sub" ]; then
-        echo "        <subscribe>"; echo "          <topics>"; topic_list "$sub" | sed 's/^  //'; echo "          </topics>"
+        echo "        <subscribe>"; echo "          <topics>"; topic_list "$sub" | sed 's/^  //'; echo "          </topics>"; echo "        </subscribe>"
       fi
       echo "      </allow_rule>"
     fi

@@ -9,10 +9,13 @@
 namespace vdt::netns_test {
 
 void install_to(const fs::path& prefix) {
+  // Once per test binary, always afresh: the installation is what the test runs.
   static std::mutex m;
+  static bool done = false;
   std::lock_guard lock(m);
-  if (fs::exists(prefix / "bin" / "vdt-launch")) return;
+  if (done) return;
   faults::must_run({"cmake", "--install", VDT_BINARY_DIR, "--prefix", prefix.string()});
+  done = true;
 }
 
 Site::Site(const std::string& lab_prefix, fs::path work_dir, fs::path prefix, std::string mode)
@@ -27,9 +30,14 @@ Site::~Site() {
   others_.clear();  // SIGKILL what is left; then the lab removes the namespaces
 }
 
+fs::path Site::profiles_file() const {
+  return mode_ == "secure" ? prefix_ / "etc" / "vdt" / "pki" / "secure_profiles.xml"
+                           : prefix_ / "share" / "vdt" / "dds" / "site.xml";
+}
+
 std::vector<std::pair<std::string, std::string>> Site::environment(const std::string& profile) const {
   std::vector<std::pair<std::string, std::string>> env{
-      {"VDT_DDS_PROFILES", (prefix_ / "share" / "vdt" / "dds" / "site.xml").string()},
+      {"VDT_DDS_PROFILES", profiles_file().string()},
       {"VDT_DDS_PROFILE", profile.empty() ? observer_profile() : profile}};
   return env;
 }

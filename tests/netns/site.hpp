@@ -30,15 +30,21 @@ inline const std::vector<HostAddress> kSiteHosts{
 
 class Site {
  public:
-  // mode: "lan" or "ds" (which launch files and which profiles).
+  // mode: "lan", "ds" or "secure" (which launch files and which profiles; "secure" needs the PKI made by the
+  // installed make-pki.sh in etc/vdt/pki).
   Site(const std::string& lab_prefix, fs::path work_dir, fs::path prefix, std::string mode);
   ~Site();
 
   faults::Lab& lab() { return lab_; }
   const fs::path& prefix() const { return prefix_; }
   const fs::path& work_dir() const { return work_; }
-  std::string client_profile() const { return mode_ == "ds" ? "vdt.ds.client" : "vdt.lan"; }
-  std::string observer_profile() const { return mode_ == "ds" ? "vdt.ds.observer" : "vdt.lan"; }
+  std::string client_profile() const {
+    return mode_ == "ds" ? "vdt.ds.client" : mode_ == "secure" ? "vdt.secure.vdt.operator" : "vdt.lan";
+  }
+  std::string observer_profile() const {
+    return mode_ == "ds" ? "vdt.ds.observer" : mode_ == "secure" ? "vdt.secure.vdt.observer" : "vdt.lan";
+  }
+  fs::path profiles_file() const;
 
   // vdt-launch on the host's installed launch file (share/vdt/hosts/<mode>/<host>.yaml).
   faults::Process& launch(const std::string& host);

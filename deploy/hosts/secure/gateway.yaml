@@ -9,7 +9,8 @@ launch:
     - name: vehicle-sim
       program: vehicle-sim
       args: [--config, "{etc}/vehicle-sim.yaml"]
-      environment: {VDT_DDS_PROFILE: vdt.secure.vehicle-sim.gateway}
+      ready: started                   # it speaks only MAVLink: no ServiceHealth on the bus
+      ready_delay_s: 1
     - name: d2p-gateway
       program: d2p-gateway
       args: [--config, "{etc}/d2p-gateway.yaml"]

@@ -13,6 +13,9 @@ namespace vdt::render {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
+// Plain 8-connected lines and text: anti-aliased ones cost 3 to 4 times as much here (15 ms against 4-5 ms per
+// eye on the 2-core llvmpipe machine), a fixed cost per eye that stereo pays twice.
+constexpr int kLine = cv::LINE_8;
 const cv::Scalar kGreen(80, 255, 120, 255), kWhite(255, 255, 255, 255), kRed(255, 60, 50, 255),
     kAmber(255, 190, 40, 255), kDark(0, 0, 0, 255);
 
@@ -31,11 +34,11 @@ struct Painter {
     return {area.x + static_cast<int>(std::lround(x)), area.y + static_cast<int>(std::lround(y))};
   }
   void text(const std::string& t, double x, double y, const cv::Scalar& c, double size = 0.6) const {
-    cv::putText(img, t, at(x + 1, y + 1), cv::FONT_HERSHEY_SIMPLEX, size * s, kDark, thick() + 1, cv::LINE_AA);
-    cv::putText(img, t, at(x, y), cv::FONT_HERSHEY_SIMPLEX, size * s, c, thick(), cv::LINE_AA);
+    cv::putText(img, t, at(x + 1, y + 1), cv::FONT_HERSHEY_SIMPLEX, size * s, kDark, thick() + 1, kLine);
+    cv::putText(img, t, at(x, y), cv::FONT_HERSHEY_SIMPLEX, size * s, c, thick(), kLine);
   }
   void line(double x0, double y0, double x1, double y1, const cv::Scalar& c, int t = 0) const {
-    cv::line(img, at(x0, y0), at(x1, y1), c, t ? t : thick(), cv::LINE_AA);
+    cv::line(img, at(x0, y0), at(x1, y1), c, t ? t : thick(), kLine);
   }
   void box(double x, double y, double w, double h, const cv::Scalar& c) const {
     cv::rectangle(img, cv::Rect(at(x, y), cv::Size(static_cast<int>(w), static_cast<int>(h))), c, thick());

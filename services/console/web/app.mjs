@@ -80,9 +80,20 @@ function showState(s) {
 
 function showEvent(e) {
   vdt.events.push(e);
+  if (vdt.events.length > 500) vdt.events.shift();
+  // A stream of the same event (command.accepted at the command rate) is one line with a count.
+  const first = $('events').firstChild;
+  if (first && first.dataset.key === `${e.source}|${e.code}|${e.text}`) {
+    first.dataset.count = String(Number(first.dataset.count) + 1);
+    first.textContent = `${first.dataset.head} (x${first.dataset.count})`;
+    return;
+  }
   const li = document.createElement('li');
+  li.dataset.key = `${e.source}|${e.code}|${e.text}`;
+  li.dataset.count = '1';
   li.className = shortEnum(e.severity).toLowerCase();
-  li.textContent = `${new Date(Number(e.stamp_ns) / 1e6).toISOString().slice(11, 19)} ${e.source} ${e.code}: ${e.text}`;
+  li.dataset.head = `${new Date(Number(e.stamp_ns) / 1e6).toISOString().slice(11, 19)} ${e.source} ${e.code}: ${e.text}`;
+  li.textContent = li.dataset.head;
   $('events').prepend(li);
   while ($('events').children.length > 100) $('events').lastChild.remove();
 }

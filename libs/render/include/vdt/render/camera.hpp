@@ -39,7 +39,7 @@ struct ViewSettings {
   double chase_distance_m = 6.0;
   double chase_height_m = 2.0;
   Eigen::Vector3d ground_observer_ned_m{-25.0, -25.0, -1.7};  // a person standing beside the field
-  double top_height_m = 120.0;
+  double top_height_m = 60.0;
 };
 
 // Where the camera is for a viewpoint, looking at (or from) the vehicle.

@@ -240,11 +240,15 @@ TEST_F(BusFaults, EachFaultIsSurvivedAndMeasured) {
       EXPECT_TRUE(codes.count("safety.stop")) << j.dump();
       reengage("clock_jump_back_10s_twin");
     }
-    {  // ...and 10 s forward: the gateway also times arrivals on its own steady clock, so it flies on.
+    {  // ...and 10 s forward, left there (setting it right again would be a 10 s backward jump): the gateway
+       // also times arrivals on its own steady clock, so a twin clock ahead of its own is not mistaken for fresh
+       // data forever, and it flies on.
       auto [j, codes] = fault("clock_jump_forward_10s_twin", {"clock", "--control-file", (site.work_dir() / "twin-clock").string(),
-                                                              "--offset", "10", "--duration", "5", "--no-watch"});
-      figures["clock_jump_forward_10s_twin"]["stayed_engaged"] = obs.last_link()->value("engagement", "") == "ENGAGEMENT_ENGAGED";
-      reengage("clock_jump_forward_10s_twin");
+                                                              "--offset", "10", "--duration", "0", "--no-watch"});
+      std::this_thread::sleep_for(5s);
+      const bool engaged = obs.last_link()->value("engagement", "") == "ENGAGEMENT_ENGAGED";
+      figures["clock_jump_forward_10s_twin"]["engaged_5s_later"] = engaged;
+      EXPECT_FALSE(codes.count("safety.stop")) << j.dump();
     }
     op.command(R"("kind":"COMMAND_KIND_LAND")");
     wait_for([&] { auto p = obs.last_physical(); return p && p->value("landed_state", "") == "LANDED_STATE_ON_GROUND"; }, 30s);

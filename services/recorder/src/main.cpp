@@ -4,6 +4,7 @@
 // an Event) and written into the file's summary metadata at the clean stop.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <memory>
@@ -115,7 +116,8 @@ class Recorder {
     });
     ctx_.log().info("recording.start", {{"file", recording.current_path().string()},
                                         {"topics", static_cast<int>(taps_.size())},
-                                        {"queue_capacity", static_cast<long>(cfg_.queue_capacity)}});
+                                        {"queue_capacity", static_cast<long>(cfg_.queue_capacity)},
+                                        {"reader_history_depth", static_cast<long>(cfg_.reader_history_depth)}});
     ctx_.event(msg::SEVERITY_INFO, "recorder.started", "recording to " + recording.current_path().string());
 
     while (!ctx_.stop().wait_for(std::chrono::seconds(1))) check(recording);
@@ -139,8 +141,22 @@ class Recorder {
   }
 
  private:
+  // The topic's QoS with the recorder's own reader history: same reliability, durability and liveliness (so
+  // it matches every writer the topic's readers match), a deeper history so that no unread sample is
+  // overwritten in the reader.
+  const bus::QosSpec& recorder_qos(const bus::QosSpec& spec) {
+    for (const auto& q : qos_) {
+      if (q->name == spec.name) return *q;
+    }
+    auto q = std::make_unique<bus::QosSpec>(spec);
+    q->depth = std::max(spec.depth, cfg_.reader_history_depth);
+    qos_.push_back(std::move(q));
+    return *qos_.back();
+  }
+
   template <class T>
-  void attach(const bus::Topic<T>& topic, Tap& tap, Recording& recording) {
+  void attach(const bus::Topic<T>& catalog_topic, Tap& tap, Recording& recording) {
+    const bus::Topic<T> topic{catalog_topic.name, recorder_qos(catalog_topic.qos), catalog_topic.description};
     auto reader = std::make_shared<bus::Reader<T>>(
         ctx_.bus(), topic, [this, &tap, &recording](const T& s, const bus::SampleMeta& m) {
           if (!m.valid_data) {
@@ -217,6 +233,7 @@ class Recorder {
       kv["hosts"] = join(std::vector<std::string>(hosts.begin(), hosts.end()));
     }
     kv["queue_capacity"] = std::to_string(cfg_.queue_capacity);
+    kv["reader_history_depth"] = std::to_string(cfg_.reader_history_depth);
     kv["queue_high_water"] = std::to_string(recording.queue_high_water());
     uint64_t written = 0, overflow = 0, lost = 0, rejected = 0;
     const auto counts = recording.counts();
@@ -245,6 +262,7 @@ class Recorder {
   runtime::ServiceContext& ctx_;
   const RecorderConfig& cfg_;
   const std::string host_ = host_name();
+  std::vector<std::unique_ptr<bus::QosSpec>> qos_;  // declared before the readers: they outlive them
   std::vector<std::unique_ptr<Tap>> taps_;
   std::mutex hosts_mutex_;
   std::set<std::string> hosts_;

@@ -27,6 +27,11 @@ struct RecorderConfig {
   uint64_t split_max_bytes = 0;                    // 0: no split by size
   std::chrono::nanoseconds split_max_duration{0};  // 0: no split by duration
   size_t queue_capacity = 65536;                   // samples between the DDS threads and the writer thread
+  // The recorder's DDS readers keep this many unread samples per instance (the topics' own depth, 8 on the
+  // stream topics, is what a live consumer wants; a recorder must not let its reader history overwrite a
+  // sample it has not taken yet: Fast DDS counts such an overwrite nowhere). Memory bound: this x instances x
+  // sample size, allocated as it is used.
+  int32_t reader_history_depth = 1024;
   mcap::SyncPolicy sync = mcap::SyncPolicy::kNone;
 
   bool split() const { return split_max_bytes > 0 || split_max_duration.count() > 0; }

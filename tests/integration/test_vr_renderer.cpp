@@ -174,7 +174,9 @@ TEST_F(RendererTest, AClientThatNeverReadsDoesNotSlowTheOthers) {
   EXPECT_GT(span, 10u);
   // The reading client gets nearly every frame and is current: its last frame is the newest or close to it.
   EXPECT_GE(received, static_cast<int>(span * 8 / 10)) << received << " of frames " << first << ".." << last;
-  EXPECT_LE(now - last, 3u) << "the reading client lags: frame " << last << " of " << now;
+  // (The status may count a frame after the client already has it: the difference can be -1.)
+  EXPECT_LE(static_cast<std::int64_t>(now) - static_cast<std::int64_t>(last), 3) << "the reading client lags: frame "
+                                                                                 << last << " of " << now;
   std::cout << "frames " << first << ".." << last << " rendered while a client was stuck; the reading client got "
             << received << "\n";
 }

@@ -86,7 +86,8 @@ if(VDT_NODE_EXECUTABLE AND VDT_NPM_EXECUTABLE)
            COMMAND ${CMAKE_COMMAND} -DNPM=${VDT_NPM_EXECUTABLE} -DDIR=${PROJECT_SOURCE_DIR}/tests/browser
                    -P ${PROJECT_SOURCE_DIR}/tests/browser/ensure_node_modules.cmake)
   set_tests_properties(test_console_browser_npm PROPERTIES FIXTURES_SETUP browser_npm TIMEOUT 600 LABELS "integration;browser")
-  set_tests_properties(test_console_browser PROPERTIES FIXTURES_REQUIRED browser_npm)
+  # Chromium and llvmpipe take both cores for half a minute: alone, so that timing tests beside it are not starved.
+  set_tests_properties(test_console_browser PROPERTIES FIXTURES_REQUIRED browser_npm RUN_SERIAL TRUE)
 else()
   message(WARNING "node/npm not found: test_console_browser (the console in headless Chromium) is not built")
 endif()

@@ -6,12 +6,12 @@
 namespace vdt::netns_test {
 using namespace std::chrono_literals;
 
-Observer::Observer(Site& site, const std::string& host) : site_(site), host_(host) {
-  const std::vector<std::pair<std::string, std::string>> topics{{"link_status", "vdt/d2p/link_status"},
-                                                                {"physical", "vdt/physical/vehicle_state"},
-                                                                {"twin", "vdt/twin/vehicle_state"},
-                                                                {"event", "vdt/system/event"},
-                                                                {"health", "vdt/system/health"}};
+Observer::Observer(Site& site, bool with_twin, const std::string& host) : site_(site), host_(host) {
+  std::vector<std::pair<std::string, std::string>> topics{{"link_status", "vdt/d2p/link_status"},
+                                                          {"physical", "vdt/physical/vehicle_state"},
+                                                          {"event", "vdt/system/event"},
+                                                          {"health", "vdt/system/health"}};
+  if (with_twin) topics.emplace_back("twin", "vdt/twin/vehicle_state");
   for (const auto& [name, topic] : topics)
     site_.start(host_, "observer-" + name, "vdt", {"echo", topic}, site_.observer_profile());
 }

@@ -16,7 +16,8 @@ namespace vdt::netns_test {
 // What the observer host records, one `vdt echo` per topic, JSON lines in the work directory.
 class Observer {
  public:
-  explicit Observer(Site& site, const std::string& host = "observer");
+  // with_twin: also the 100 Hz twin state (a JSON line each: CPU the twin may need on a small machine).
+  explicit Observer(Site& site, bool with_twin = false, const std::string& host = "observer");
   std::vector<nlohmann::json> link_status() const { return read_json_lines(file("link_status")); }
   std::vector<nlohmann::json> physical() const { return read_json_lines(file("physical")); }
   std::vector<nlohmann::json> twin() const { return read_json_lines(file("twin")); }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "flight.hpp"
@@ -263,6 +264,70 @@ TEST_F(BusFaults, EachFaultIsSurvivedAndMeasured) {
     figures["recorded_bytes"] = recorded;
     EXPECT_GT(recorded, 100'000u);
     std::ofstream(site.work_dir().parent_path() / "fault_figures.json") << figures.dump(2);
+  }
+  EXPECT_TRUE(faults::namespaces_with_prefix(lab).empty());
+}
+
+}  // namespace
+}  // namespace vdt::netns_test
+
+namespace vdt::netns_test {
+namespace {
+
+// The pids of the processes in namespace `netns` whose command line contains `needle` (ours: the lab's).
+std::vector<pid_t> pids_in(const std::string& netns, const std::string& needle) {
+  std::vector<pid_t> out;
+  std::istringstream pids(faults::run_command({"ip", "netns", "pids", netns}).output);
+  for (std::string p; pids >> p;) {
+    std::ifstream in("/proc/" + p + "/cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmd.find(needle) != std::string::npos) out.push_back(std::stoi(p));
+  }
+  return out;
+}
+
+// Both discovery servers killed at once (SIGKILL): what matched keeps flowing, the launchers restart them, and
+// an observer that joins afterwards discovers the twin through them again.
+TEST_F(BusFaults, DiscoveryServersKilledAndRestarted) {
+  const std::string lab = "vdtds";
+  nlohmann::json figures;
+  {
+    Site site(lab, base_ / "ds-faults", base_ / "install", "ds");
+    Observer obs(site, true);
+    site.launch("operator");
+    site.launch("twin");
+    ASSERT_TRUE(wait_for([&] { return obs.twin().size() > 100; }, 90s)) << site.all_logs();
+    const auto s0 = pids_in(site.lab().host("twin").name(), "vdt.ds.server0");
+    const auto s1 = pids_in(site.lab().host("operator").name(), "vdt.ds.server1");
+    ASSERT_EQ(s0.size(), 1u);
+    ASSERT_EQ(s1.size(), 1u);
+    const size_t before = obs.twin().size();
+    ::kill(s0[0], SIGKILL);
+    ::kill(s1[0], SIGKILL);
+    const auto killed = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(2s);
+    // The match made before the kill keeps delivering the 100 Hz twin.
+    const size_t during = obs.twin().size() - before;
+    figures["twin_samples_in_2s_after_kill"] = during;
+    EXPECT_GT(during, 100u);
+    // The launchers restart both (1 s backoff) and say so.
+    EXPECT_TRUE(wait_for([&] {
+      return pids_in(site.lab().host("twin").name(), "vdt.ds.server0").size() == 1 &&
+             pids_in(site.lab().host("operator").name(), "vdt.ds.server1").size() == 1;
+    }, 15s));
+    // A newcomer on the observer host finds the twin through the restarted servers.
+    auto [rc, out] = site.vdt("observer", {"echo", "vdt/twin/vehicle_state", "-n", "1", "-t", "30"});
+    const double joined = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+    figures["newcomer_first_twin_sample_after_kill_s"] = joined;
+    EXPECT_EQ(rc, 0) << out;
+    std::this_thread::sleep_for(1s);
+    int crashed = 0;
+    for (const auto& e : obs.events())
+      if (e.value("code", "") == "launch.crashed" && e.value("text", "").find("discovery-server") != std::string::npos) ++crashed;
+    EXPECT_EQ(crashed, 2) << "both launchers report their server's crash";
+    std::cout << "discovery servers killed: " << figures.dump() << std::endl;
+    for (const auto& [h, rc2] : site.stop_launchers()) EXPECT_EQ(rc2, 0) << h;
+    std::ofstream(site.work_dir().parent_path() / "ds_fault_figures.json") << figures.dump(2);
   }
   EXPECT_TRUE(faults::namespaces_with_prefix(lab).empty());
 }

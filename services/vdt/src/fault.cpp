@@ -121,7 +121,7 @@ int measure(const FaultOptions& o, Shared& shared, HealthWatch& watch) {
   const auto before = watch.heard_within(std::chrono::milliseconds(1500));
   std::set<std::string> silent;
   const auto start = Clock::now();
-  if (!o.json) std::cout << "vdt fault: " << o.kind << " on " << (o.netns.empty() ? "pid " + std::to_string(o.pid) : o.netns) << "\n" << std::flush;
+  if (!o.json) std::cout << "vdt fault: " << o.kind << " on " << (o.pid > 0 ? "pid " + std::to_string(o.pid) : o.netns.empty() ? std::string("this host") : o.netns) << "\n" << std::flush;
   apply(o, shared.stop, [&] {
     if (!o.watch) return;
     for (const auto& s : before)
@@ -190,7 +190,9 @@ void register_fault(CLI::App& root, Shared& shared) {
     });
   };
   auto net = [&](CLI::App* sub) {
-    sub->add_option("--netns", o->netns, "network namespace of the host (ip netns list)")->required();
+    sub->add_option("--netns", o->netns,
+                    "network namespace of the host (ip netns list); omitted: this host itself (then judge from "
+                    "another host: run with --no-watch)");
     sub->add_option("--interface", o->interface, "the host's site interface")->capture_default_str();
   };
   auto* partition = cmd->add_subcommand("partition", "drop every packet on a host's site interface, then heal");

@@ -18,12 +18,12 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <regex>
 #include <thread>
 
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "web_client.hpp"  // tests/integration: printed_port, wall_clock_ns
 
 namespace bus = vdt::bus;
 namespace msg = vdt::msg;
@@ -32,9 +32,6 @@ using nlohmann::json;
 
 namespace {
 
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
@@ -43,10 +40,12 @@ double quantile(std::vector<double> v, double q) {
 }
 
 std::uint16_t port_of(const std::string& out, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex(name + ": http://127\\.0\\.0\\.1:([0-9]+)/"))) throw std::runtime_error(name + " printed no URL");
-  return static_cast<std::uint16_t>(std::stoi(m[1]));
+  const auto p = vdt::testing::printed_port(out, name);
+  if (!p) throw std::runtime_error(name + " printed no URL");
+  return *p;
 }
+
+std::int64_t wall_ns() { return vdt::testing::wall_clock_ns(); }
 
 }  // namespace
 

@@ -29,9 +29,7 @@ using nlohmann::json;
 
 namespace {
 
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+std::int64_t wall_ns() { return vdt::testing::wall_clock_ns(); }
 
 struct Heard {
   msg::OperatorCommand command;

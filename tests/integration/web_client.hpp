@@ -100,6 +100,11 @@ class WsClient {
   web_beast::websocket::stream<web_asio::ip::tcp::socket> ws_;
 };
 
+// Wall clock in UNIX-epoch nanoseconds, the stamps' clock.
+inline std::int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 // The port a service printed as "name: http://127.0.0.1:PORT/".
 inline std::optional<std::uint16_t> printed_port(const std::string& out, const std::string& name) {
   std::smatch m;

@@ -191,7 +191,8 @@ TEST_F(FlightDynamics, TransitionsToFixedWingAndBackAnnouncingEachPhase) {
   commands_->write(to_fw);
   ASSERT_TRUE(eventually([&] { return has_event("vtol.fw").has_value(); }, 60s)) << fd.stderr_text();
   EXPECT_TRUE(has_event("vtol.transition_to_fw").has_value());
-  EXPECT_EQ(last().vtol_phase(), msg::VTOL_PHASE_FIXED_WING);
+  // The event and the states travel on two topics: the state that shows the new phase may follow the event.
+  EXPECT_TRUE(eventually([&] { return last().vtol_phase() == msg::VTOL_PHASE_FIXED_WING; }, 2s)) << last().vtol_phase();
   auto to_mc = command(msg::COMMAND_KIND_TRANSITION_MC);
   commands_->write(to_mc);
   ASSERT_TRUE(eventually([&] { return has_event("vtol.mc").has_value(); }, 60s)) << fd.stderr_text();

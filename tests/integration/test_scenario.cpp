@@ -76,7 +76,7 @@ class ScenarioTest : public ::testing::Test {
     const std::string data = std::string(VDT_BINARY_DIR) + "/data/";
     const std::string cfg = std::string(VDT_SOURCE_DIR) + "/config/";
     copy_config(dir_, "flight-dynamics.yaml", {{"../build/data/", data}, {"gains: control/", "gains: " + cfg + "control/"}});
-    copy_config(dir_, "aerodb-service.yaml", {{"../build/data/", data}});
+    copy_config(dir_, "aerodb-service.yaml", {{"../build/data/", data}, {"../data/", std::string(VDT_SOURCE_DIR) + "/data/"}});
     copy_config(dir_, "vehicle-sim.yaml", {{"vehicle_file: vehicles/", "vehicle_file: " + cfg + "vehicles/"}});
     copy_config(dir_, "d2p-gateway.yaml", {});
     copy_config(dir_, "recorder.yaml", {});

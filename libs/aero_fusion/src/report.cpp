@@ -138,6 +138,12 @@ ReportFiles write_report(const TrainingSpec& spec, const TrainingResult& r, cons
                        {cname, std::nullopt, std::nullopt}, 1200, 420});
     std::size_t colour = 0;
     double span = 0.0;
+    struct Points {
+      std::string label;
+      std::vector<double> x, y;
+      plot::Color color;
+    };
+    std::vector<Points> points;  // drawn last, on top
     for (const auto& d : r.datasets) {
       std::vector<std::pair<double, double>> pts;
       for (const auto& s : d.data.samples) {
@@ -158,7 +164,7 @@ ReportFiles write_report(const TrainingSpec& spec, const TrainingResult& r, cons
       }
       const auto color = plot::palette(colour++);
       if (d.data.header.fidelity == aero_data::Fidelity::kHigh || x.size() < 8)
-        chart.add(markers(d.spec.name + " (" + d.data.header.source + ")", x, y, 0.6, 0.02 * std::max(span, 0.1), color));
+        points.push_back({d.spec.name + " (" + d.data.header.source + ")", x, y, color});
       else
         chart.add({d.spec.name + " (" + d.data.header.source + ")", x, y, color, 1});
     }
@@ -179,6 +185,11 @@ ReportFiles write_report(const TrainingSpec& spec, const TrainingResult& r, cons
       chart.add(std::move(lo));
       chart.add(std::move(hi));
       chart.add(std::move(mean));
+    }
+    for (auto& p : points) {
+      auto series = markers(p.label + ", samples", p.x, p.y, 1.0, 0.05 * std::max(span, 0.1), p.color);
+      series.line_width = 3;
+      chart.add(std::move(series));
     }
     charts.push_back(std::move(chart));
   }

@@ -217,6 +217,23 @@ TrainingResult train(const TrainingSpec& spec, const ProgressSink& progress) {
     r.high = group.high;
     r.low = group.low;
     r.high_samples = static_cast<int>(hf.y.size());
+    // An odd coefficient is zero at beta 0 by symmetry: HF samples there carry no information about it (only the
+    // mesh's asymmetry), and with none elsewhere the fusion could only fit noise (rho in the thousands).
+    if (group.term == aero::Term::kBase && is_odd_in_beta(job.coefficient)) {
+      int off_axis = 0;
+      for (Eigen::Index k = 0; k < hf.X.rows(); ++k) off_axis += hf.X(k, 1) > 1e-6 ? 1 : 0;
+      const int needed = static_cast<int>(group.low.size()) + 2;
+      if (off_axis < needed) {
+        r.warnings.push_back(group.high + " has " + std::to_string(off_axis) + " samples off beta 0 (" + std::to_string(needed) +
+                             " needed) for the odd coefficient " + std::string(aero::name(job.coefficient)) +
+                             ": not fused, the base table is kept");
+        r.fit_seconds = seconds_since(t_fit);
+        reports[i] = std::move(r);
+        tracker.finished(Stage::kFittingHigh, table + " (kept)", 0.0);
+        if (spec.method == Method::kEhk) tracker.finished(Stage::kFittingHigh, table + " (kept)", 0.0);
+        return;
+      }
+    }
     if (constant(hf.y)) {
       r.warnings.push_back(group.high + " is constant for " + table + ": nothing to fuse, the base table is kept");
       r.fit_seconds = seconds_since(t_fit);

@@ -288,13 +288,14 @@ json run_case(const Common& c, CaseArgs a) {
       finite = !history.empty() && std::isfinite(history.back().CL) && std::isfinite(history.back().CD);
     }
     const std::string text = slurp(solve.log);
-    const bool fpe = solve.exit_code == 136 || text.find("sigFpe") != std::string::npos ||
-                     text.find("Floating point exception") != std::string::npos;
+    // Every log opens with "Floating point exception trapping enabled": only a trap's stack trace is a divergence.
+    const bool fpe = !solve.timed_out && (solve.exit_code == 136 || text.find("sigFpe::sigHandler") != std::string::npos);
     if (solve.ok() && finite) {
       attempts.push_back(att);
       break;
     }
-    std::string why = fpe ? "divergence (SIGFPE, exit " + std::to_string(solve.exit_code) + ")"
+    std::string why = solve.timed_out ? "wall-clock limit of " + std::to_string(static_cast<int>(a.timeout_s)) + " s reached"
+                      : fpe           ? "divergence (SIGFPE, exit " + std::to_string(solve.exit_code) + ")"
                           : !finite ? "non-finite coefficients (exit " + std::to_string(solve.exit_code) + ")"
                                     : "simpleFoam exit " + std::to_string(solve.exit_code) + (solve.timed_out ? " (wall-clock limit)" : "");
     att["failure"] = why;

@@ -71,15 +71,19 @@ MissionResult fly_mission(std::shared_ptr<const aero::AeroDb> aerodb, const std:
     const double pitch = std::asin(std::clamp(2.0 * (q.w() * q.y() - q.z() * q.x()), -1.0, 1.0));
     const auto& out = twin.outputs();
     r.samples.push_back({t, altitude, pitch, s.airspeed_mps(), out.aero_moment_body.y(), s.position_ned_m().x(), phase});
-    if (!std::isfinite(altitude) || altitude < -5.0) {
-      r.failure = std::string(name(phase)) + ": the twin left the envelope (altitude " + std::to_string(altitude) + " m)";
+    const bool airborne_phase = phase == MissionPhase::kFrontTransition || phase == MissionPhase::kCruise ||
+                                phase == MissionPhase::kBackTransition;
+    if (!std::isfinite(altitude) || altitude < -5.0 || (airborne_phase && altitude < 1.0)) {
+      r.failure = std::string(name(phase)) + ": the twin hit the ground or left the envelope (altitude " +
+                  std::to_string(altitude) + " m at " + std::to_string(t) + " s)";
       phase = MissionPhase::kFailed;
       break;
     }
     const auto vtol = twin.autopilot().vtol_state;
     switch (phase) {
       case MissionPhase::kTakeoff:
-        if (altitude >= 0.95 * plan.takeoff_altitude_m && std::abs(s.velocity_ned_mps().z()) < 0.5) {
+        // The autopilot ends a take-off in Hold; a transition is accepted from there.
+        if (twin.autopilot().mode == control::FlightMode::kHold && altitude >= 0.9 * plan.takeoff_altitude_m) {
           begin(MissionPhase::kFrontTransition, t);
           apply(command(msg::COMMAND_KIND_TRANSITION_FW, ++sequence));
         }

@@ -97,21 +97,20 @@ topic_list() {  # "a,b,c" -> <topic> lines
 }
 
 # Governance: every vdt topic needs an authenticated participant with a grant to read or write it.
-write_governance() {  # file kind
-  local file="$1" kind="$2" data=NONE meta=NONE rtps=NONE disc=NONE live=NONE
+# No XML comments in the signed documents: Cyclone DDS 0.10's parser refuses them. Domains 0..230: Cyclone
+# refuses larger ids, in its own documents and in those of the participants it meets.
+write_governance() {  # file kind max_domain
+  local file="$1" kind="$2" maxdom="$3" data=NONE meta=NONE rtps=NONE disc=NONE live=NONE
   case "$kind" in
     payload) data=ENCRYPT ;;
     submessage) data=ENCRYPT; meta=ENCRYPT; disc=ENCRYPT; live=ENCRYPT ;;
   esac
   cat >"$file" <<GOV
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- AAM-VDT governance ($kind): authentication and access control on every domain; protection of the
-     payload ($data) and of submessages ($meta). Pick one level: stacking rtps_protection on top encrypts
-     again for no gain (deployment notes). -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>$maxdom</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>$disc</discovery_protection_kind>
@@ -139,7 +138,7 @@ sign() {  # in out
 }
 
 for kind in auth payload submessage; do
-  write_governance "$work/governance_$kind.xml" "$kind"
+  write_governance "$work/governance_$kind.xml" "$kind" 230
   sign "$work/governance_$kind.xml" "$out/governance_$kind.p7s"
 done
 cp "$out/governance_$governance.p7s" "$out/governance.p7s"
@@ -147,8 +146,8 @@ cp "$out/governance_$governance.p7s" "$out/governance.p7s"
 subject_of() { openssl x509 -noout -subject -nameopt RFC2253 -in "$1" | sed 's/^subject=//'; }
 
 # One grant per identity: the role's publish and subscribe lists from grants.txt.
-write_permissions() {  # file subject role
-  local file="$1" subject="$2" role="$3" line pub sub
+write_permissions() {  # file subject role max_domain
+  local file="$1" subject="$2" role="$3" maxdom="$4" line pub sub
   line="$(grep -E "^$role[[:space:]]" "$grants" || true)"
   [ -n "$line" ] || { echo "make-pki: role $role has no line in $grants" >&2; exit 65; }
   pub="$(echo "$line" | awk '{print $2}')"; sub="$(echo "$line" | awk '{print $3}')"
@@ -157,7 +156,6 @@ write_permissions() {  # file subject role
   {
     cat <<PERM
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Permissions of $subject (role $role, deploy/pki/grants.txt): only what it must publish and read. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
   <permissions>
     <grant name="$role">
@@ -166,7 +164,7 @@ write_permissions() {  # file subject role
 PERM
     if [ -n "$pub" ] || [ -n "$sub" ]; then
       echo "      <allow_rule>"
-      echo "        <domains><id_range><min>0</min><max>232</max></id_range></domains>"
+      echo "        <domains><id_range><min>0</min><max>$maxdom</max></id_range></domains>"
       if [ -n "$pub" ]; then
         echo "        <publish>"; echo "          <topics>"; topic_list "$pub" | sed 's/^  //'; echo "          </topics>"; echo "        </publish>"
       fi
@@ -253,12 +251,32 @@ while read -r service host role; do
   id="$service.$host"
   dir="$out/$id"
   mkdir -p "$dir"
+  cn="$id"
+  # A Cyclone DDS participant authenticates with Fast DDS 2.9.1 only when it starts the handshake, that is when
+  # its security-adjusted GUID prefix (0x80 | SHA-256(subject DER) >> 1) is the lower: choose its CN so that
+  # the hash starts with 0x00 or 0x01 (deployment notes: Fast DDS always proposes MODP-2048, Cyclone fails it).
+  if [[ "$service" == cyclone* ]]; then
+    cn="$(python3 - "$id" <<'PY'
+import hashlib, sys
+from cryptography import x509
+from cryptography.x509.oid import NameOID
+base = sys.argv[1]
+for i in range(100000):
+    cn = base if i == 0 else f"{base}-{i}"
+    name = x509.Name([x509.NameAttribute(NameOID.ORGANIZATION_NAME, "AAM-VDT"), x509.NameAttribute(NameOID.COMMON_NAME, cn)])
+    if hashlib.sha256(name.public_bytes()).digest()[0] <= 1:
+        print(cn)
+        break
+PY
+)"
+    [ -n "$cn" ] || { echo "make-pki: no low-GUID common name found for $id (python3-cryptography needed)" >&2; exit 70; }
+  fi
   openssl req -nodes -new -newkey "ec:$work/ecparam.pem" -keyout "$dir/key.pem" -out "$work/$id.csr" \
-    -subj "/O=AAM-VDT/CN=$id" 2>/dev/null
+    -subj "/O=AAM-VDT/CN=$cn" 2>/dev/null
   openssl ca -batch -config "$work/identity_ca/ca.cnf" -extensions leaf_ext -days "$days" -in "$work/$id.csr" \
     -out "$dir/cert.pem" -notext 2>/dev/null
   subject="$(subject_of "$dir/cert.pem")"
-  write_permissions "$work/$id.permissions.xml" "$subject" "$role"
+  write_permissions "$work/$id.permissions.xml" "$subject" "$role" 230
   sign "$work/$id.permissions.xml" "$dir/permissions.p7s"
   cat >>"$profiles" <<PROF
     <participant profile_name="vdt.secure.$id">

@@ -45,7 +45,9 @@ int Operator::command(const std::string& fields, int count, double rate_hz) {
 int Operator::engage(const std::string& action) {
   const std::string json =
       R"({"vehicle_id":")" + vehicle_ + R"(","operator_id":"netns-operator","action":")" + action + R"("})";
-  return site_.vdt(host_, {"pub", "vdt/d2p/engagement_command", json, "-n", "1", "--wait-readers", "5"},
+  // Three times at 2 Hz: a single sample from a participant that lives 200 ms after writing can be lost when
+  // the reader has not yet matched the writer (one-sided match); the gateway ignores a repeated ENGAGE.
+  return site_.vdt(host_, {"pub", "vdt/d2p/engagement_command", json, "-n", "3", "-r", "2", "--wait-readers", "5"},
                    site_.client_profile())
       .first;
 }
@@ -79,20 +81,22 @@ SquareResult fly_square(Site& /*site*/, Observer& obs, Operator& op) {
   }
   note("engaged");
   const int64_t engaged_from_ns = obs.last_link()->value("stamp_ns", int64_t{0});
-  note("takeoff: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_TAKEOFF","takeoff_altitude_m":5)")));
+  // One-shot commands are repeated like a held button: a new participant's first samples can be lost while
+  // DDS Security still exchanges its keys, although the endpoints have matched.
+  note("takeoff: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_TAKEOFF","takeoff_altitude_m":5)", 4)));
   wait_for([&] { auto p = obs.last_physical(); return p && -(*p)["position_ned_m"]["z"].get<double>() > 4.5; }, 20s);
   std::this_thread::sleep_for(3s);
   note("north: " + std::to_string(op.command(velocity(3, 0), 16)));
   note("east: " + std::to_string(op.command(velocity(0, 3), 16)));
   note("south: " + std::to_string(op.command(velocity(-3, 0), 16)));
   note("west: " + std::to_string(op.command(velocity(0, -3), 16)));
-  note("hold: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_HOLD")", 1)));
-  std::this_thread::sleep_for(4s);
+  note("hold: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_HOLD")", 4)));
+  std::this_thread::sleep_for(2s);
   if (auto p = obs.last_physical()) {
     const double x = (*p)["position_ned_m"]["x"].get<double>(), y = (*p)["position_ned_m"]["y"].get<double>();
     r.end_distance_from_start_m = std::hypot(x, y);
   }
-  note("land: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_LAND")", 1)));
+  note("land: " + std::to_string(op.command(R"("kind":"COMMAND_KIND_LAND")", 4)));
   r.landed = wait_for(
       [&] { auto p = obs.last_physical(); return p && p->value("landed_state", "") == "LANDED_STATE_ON_GROUND"; }, 30s);
   note("disengage: " + std::to_string(op.engage("ENGAGEMENT_ACTION_DISENGAGE_LAND")));

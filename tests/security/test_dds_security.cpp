@@ -117,7 +117,10 @@ class DdsSecurity : public ::testing::Test {
     int n = 0;
     for (std::string line; std::getline(in, line);) {
       auto j = nlohmann::json::parse(line, nullptr, false);
-      if (!j.is_discarded() && j.is_object() && j.value("operator_id", "") == operator_id) ++n;
+      if (j.is_discarded() || !j.is_object()) continue;
+      // vdt echo prints the sample; cyclone_observer wraps it as {"event": ..., "data": sample}.
+      const auto& sample = j.contains("data") && j["data"].is_object() ? j["data"] : j;
+      if (sample.value("operator_id", "") == operator_id) ++n;
     }
     return n;
   }
@@ -184,6 +187,58 @@ TEST_F(DdsSecurity, LegitimateParticipantsTalkAndIntrudersAreRefused) {
   op->stop(SIGTERM, 5s);
   rec->stop(SIGTERM, 5s);
   obs->stop(SIGTERM, 5s);
+}
+
+// A Cyclone DDS observer with its own certificate (CN chosen by make-pki.sh so that Cyclone starts the
+// handshake, which Fast DDS 2.9.1 needs) reads the secured operator commands; a Cyclone observer without
+// security reads nothing.
+TEST_F(DdsSecurity, SecuredCycloneObserverReadsTheBus) {
+  const fs::path observer = fs::path(VDT_BINARY_DIR) / "bin" / "cyclone_observer";
+  if (!fs::exists(observer)) GTEST_SKIP() << "cyclone_observer is not built (Cyclone DDS missing)";
+  const auto id = kPki / "cyclone-observer.observer";
+  auto uri = [](const fs::path& p) { return "file://" + p.string(); };
+  const std::string general = R"(<General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
+      <AllowMulticast>false</AllowMulticast></General>
+    <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>63</MaxAutoParticipantIndex>
+      <Peers><Peer address="127.0.0.1"/></Peers></Discovery>)";
+  std::ofstream(kDir / "cyclone_secure.xml")
+      << R"(<?xml version="1.0" encoding="UTF-8" ?><CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">)" << general
+      << R"(<Security><Authentication><Library path="dds_security_auth" initFunction="init_authentication" finalizeFunction="finalize_authentication"/>)"
+      << "<IdentityCA>" << uri(kPki / "identity_ca.pem") << "</IdentityCA><IdentityCertificate>" << uri(id / "cert.pem")
+      << "</IdentityCertificate><PrivateKey>" << uri(id / "key.pem") << "</PrivateKey></Authentication>"
+      << R"(<AccessControl><Library path="dds_security_ac" initFunction="init_access_control" finalizeFunction="finalize_access_control"/>)"
+      << "<PermissionsCA>" << uri(kPki / "permissions_ca.pem") << "</PermissionsCA><Governance>" << uri(kPki / "governance.p7s")
+      << "</Governance><Permissions>" << uri(id / "permissions.p7s") << "</Permissions></AccessControl>"
+      << R"(<Cryptographic><Library path="dds_security_crypto" initFunction="init_crypto" finalizeFunction="finalize_crypto"/></Cryptographic>)"
+      << "</Security></Domain></CycloneDDS>\n";
+  std::ofstream(kDir / "cyclone_plain.xml")
+      << R"(<?xml version="1.0" encoding="UTF-8" ?><CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">)" << general
+      << "</Domain></CycloneDDS>\n";
+  auto op = vdt_bg("cyclone-operator", "vdt.secure.vdt.operator",
+                   {"pub", "vdt/operator/command", command("legit"), "-r", "10", "-n", "0", "--wait-readers", "0"});
+  const char* domain = std::getenv("VDT_DOMAIN_ID");
+  auto cyclone = [&](const std::string& log, const fs::path& config) {
+    vdt::faults::ProcessSpec s;
+    s.name = log;
+    s.program = observer;
+    s.args = {"--domain", domain ? domain : "0", "--topic", "vdt/operator/command", "--type", "OperatorCommand",
+              "--count", "3", "--timeout", "30"};
+    s.environment = {{"CYCLONEDDS_URI", "file://" + config.string()}};
+    s.log_file = kDir / (log + ".log");
+    fs::remove(s.log_file);
+    vdt::faults::Process p(s);
+    return p.wait(45s);
+  };
+  const auto secured = cyclone("cyclone-secured", kDir / "cyclone_secure.xml");
+  const int got = count_from("cyclone-secured", "legit");
+  std::cout << "secured Cyclone observer: exit " << (secured ? std::to_string(*secured) : "timeout") << ", " << got
+            << " operator commands read" << std::endl;
+  EXPECT_TRUE(secured && *secured == 0) << log_text("cyclone-secured");
+  EXPECT_GE(got, 3) << log_text("cyclone-secured");
+  const auto plain = cyclone("cyclone-plain", kDir / "cyclone_plain.xml");
+  EXPECT_EQ(count_from("cyclone-plain", "legit"), 0) << log_text("cyclone-plain");
+  EXPECT_TRUE(plain && *plain != 0) << log_text("cyclone-plain");
+  op->stop(SIGTERM, 5s);
 }
 
 }  // namespace

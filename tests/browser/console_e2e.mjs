@@ -44,6 +44,14 @@ try {
       ;(() => { const d = new IWER.XRDevice(IWER.metaQuest3); d.stereoEnabled = true;
                 d.installRuntime({ forceInstall: true }); window.__iwer = d; })();`);
   }
+  // A gamepad the test can hold: navigator.getGamepads() returns it once window.__pad is set.
+  await page.evaluateOnNewDocument(() => {
+    window.__pad = null;
+    navigator.getGamepads = () => (window.__pad ? [{
+      id: 'test pad (standard)', connected: true, mapping: 'standard', axes: window.__pad.axes,
+      buttons: Array.from({ length: 17 }, (_, i) => ({ pressed: i === 4 && window.__pad.lb, value: i === 4 && window.__pad.lb ? 1 : 0 })),
+    }] : []);
+  });
   await page.goto(args.url, { waitUntil: 'load' });
   step('loaded');
   await page.waitForFunction(() => document.getElementById('twin-status').textContent === 'LIVE', { timeout: 15000 });
@@ -65,6 +73,14 @@ try {
     await page.keyboard.up('KeyW');
     const deadmanShown = await page.evaluate(() => document.getElementById('deadman').textContent);
     result.presses.push({ press_ms: press, release_ms: release, deadman_after_release: deadmanShown });
+    await sleep(700);
+  }
+  // The gamepad: LB held (the dead-man), left stick half right and full forward (Y is positive down).
+  {
+    const press = await page.evaluate(() => { window.__pad = { lb: true, axes: [0.5, -1, 0, 0] }; return performance.timeOrigin + performance.now(); });
+    await sleep(1200);
+    const release = await page.evaluate(() => { window.__pad = { lb: false, axes: [0, 0, 0, 0] }; return performance.timeOrigin + performance.now(); });
+    result.gamepad = { press_ms: press, release_ms: release };
     await sleep(700);
   }
   step('flown');

@@ -2,7 +2,8 @@
 // console_e2e.mjs) against the real console and vr-renderer processes on the test's DDS domain. This side plays
 // the twin, the aircraft and the gateway's LinkStatus, reads OperatorCommand and EngagementCommand, and checks:
 // the page shows the live twin and the rendered stream; holding W with the dead-man (Space) gives VELOCITY
-// commands at the command rate, releasing them a HOLD and nothing after; the engage confirmation sends one
+// commands at the command rate, releasing them a HOLD and nothing after; the same with a gamepad (LB and the
+// left stick, through a scripted navigator.getGamepads); the engage confirmation sends one
 // ENGAGE; every viewpoint renders; a WebXR session under IWER's emulated headset gets two views, one per eye,
 // IPD apart; a stopped twin is shown stale. Screenshots go to <build>/browser-artefacts/.
 #include <gtest/gtest.h>
@@ -177,8 +178,20 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
   const double held_s = (release_ms - press_ms) / 1000.0;
   EXPECT_GE(velocity, static_cast<int>(held_s * 20 * 0.6)) << "held " << held_s << " s";
   EXPECT_LE(velocity, static_cast<int>(held_s * 20 * 1.3) + 2);
-  EXPECT_EQ(holds, 1);
-  EXPECT_EQ(velocity_after_hold, 0);
+  // Then the gamepad (LB held, stick half right and forward): its own stream and its own hold.
+  const double pad_press_ms = r["gamepad"]["press_ms"], pad_release_ms = r["gamepad"]["release_ms"];
+  int pad_velocity = 0, velocity_between = 0;
+  for (const auto& x : h) {
+    const double t_ms = x.wall_ns / 1e6;
+    if (x.command.kind() != msg::COMMAND_KIND_VELOCITY) continue;
+    if (t_ms >= pad_press_ms - 5 && t_ms <= pad_release_ms + 100) ++pad_velocity;
+    if (t_ms > release_ms + 100 && t_ms < pad_press_ms - 5) ++velocity_between;
+  }
+  const double pad_held_s = (pad_release_ms - pad_press_ms) / 1000.0;
+  EXPECT_GE(pad_velocity, static_cast<int>(pad_held_s * 20 * 0.6)) << "gamepad held " << pad_held_s << " s";
+  EXPECT_EQ(velocity_between, 0) << "commands between the keyboard's release and the gamepad's press";
+  EXPECT_EQ(holds, 2);  // one per release
+  EXPECT_EQ(velocity_after_hold, pad_velocity);  // after the first hold, only the gamepad's stream
   std::cout << "key press to first OperatorCommand on the bus: " << first_velocity_ms - press_ms << " ms\n";
 
   // Engage went out once, after the confirmation.

@@ -183,21 +183,15 @@ PERM
 }
 
 transport_xml() {
+  local meta peers
   if [ "$transport" = localhost ]; then
-    cat <<TX
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports><transport_id>vdt_secure_udp</transport_id></userTransports>
-        <builtin>
-          <discovery_config>
-            <leaseDuration><sec>5</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
-          </discovery_config>
-          <metatrafficUnicastLocatorList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></metatrafficUnicastLocatorList>
-          <initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></initialPeersList>
-        </builtin>
-TX
+    meta='<locator><udpv4><address>127.0.0.1</address></udpv4></locator>'
+    peers='            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>'
   else
-    cat <<TX
+    meta='<locator/>'  # announced once per whitelisted local interface: the host's own site address
+    peers="$(for a in $site_addresses; do echo "            <locator><udpv4><address>$a</address></udpv4></locator>"; done)"
+  fi
+  cat <<TX
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports><transport_id>vdt_secure_udp</transport_id></userTransports>
         <builtin>
@@ -205,13 +199,12 @@ TX
             <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
-          <metatrafficUnicastLocatorList><locator/></metatrafficUnicastLocatorList>
+          <metatrafficUnicastLocatorList>$meta</metatrafficUnicastLocatorList>
           <initialPeersList>
-$(for a in $site_addresses; do echo "            <locator><udpv4><address>$a</address></udpv4></locator>"; done)
+$peers
           </initialPeersList>
         </builtin>
 TX
-  fi
 }
 
 # The site's addresses for --transport site, from config/dds/site.xml's whitelist (installed or in the tree).

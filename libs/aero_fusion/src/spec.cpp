@@ -147,6 +147,7 @@ TrainingSpec read_spec(const config::Document& doc, const std::string& text) {
     s.starts = static_cast<int>(k->get_in("starts", 1, 64, s.starts));
     s.threads = static_cast<unsigned>(k->get_in("threads", 0, 256, 0));
     s.nugget = k->get_in("nugget", 1e-14, 1e-1, s.nugget);
+    s.estimate_nugget = k->get<bool>("estimate_nugget", false);
   }
   if (auto a = t.find("advice")) {
     s.advice.count = static_cast<int>(a->get_in("count", 0, 100, 0));

@@ -155,6 +155,7 @@ TrainingResult train(const TrainingSpec& spec, const ProgressSink& progress) {
   common.starts = spec.starts;
   common.threads = 1;  // the models run in parallel instead
   common.nugget = spec.nugget;
+  common.estimate_nugget = spec.estimate_nugget;
   auto options_for = [&](aero::Term term, const std::string& dataset_name) {
     surrogate::KrigingOptions o = common;
     o.dataset_name = dataset_name;

@@ -71,6 +71,7 @@ struct TrainingSpec {
   int starts = 4;
   unsigned threads = 0;           // parallel fits; 0: the hardware's
   double nugget = 1e-10;
+  bool estimate_nugget = false;   // by maximum likelihood with theta: for noisy sources (finite-difference probes)
   AdviceSpec advice;
 
   const DatasetSpec& dataset(const std::string& name) const;  // throws std::out_of_range naming it

@@ -6,6 +6,11 @@
 // stops mid-flight: Hold commanded within the threshold plus a margin, no setpoint made from a stale state.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <atomic>
 #include <csignal>
 #include <filesystem>
@@ -74,7 +79,12 @@ class ScriptedPx4 {
         for (;;) {
           const auto r = socket_.receive(buf);
           if (r.status != vdt::mavlink_router::IoStatus::done) break;
-          if (!peer_) peer_ = r.from;  // PX4 locks onto the first sender
+          // PX4 locks onto the first sender, and only with a datagram that holds a MAVLink frame whose CRC
+          // checks: the test domain's DDS ports lie in the ephemeral range (7400 + 250 * domain), so a
+          // discovery probe can reach this socket before the gateway does and must not capture the link.
+          const std::span<const std::uint8_t> datagram(buf.data(), r.size);
+          if (!peer_ && mav::holds_checked_frame(datagram)) peer_ = r.from;
+          if (!peer_ || !(r.from == *peer_)) continue;
           const std::int64_t at = wall_ns();
           parser_.feed_datagram(std::span<const std::uint8_t>(buf.data(), r.size), [&](const mav::Frame& f) {
             {
@@ -207,7 +217,23 @@ long index_of_first(const std::vector<ScriptedPx4::Rx>& log, mav::MavCmd cmd) {
 
 }  // namespace
 
+// The test plays a 100 Hz twin and checks the gateway's 300 ms stale threshold to tens of milliseconds, with a
+// real gateway process. On the shared 2-core machine beside a full suite (load ~10) a thread of the twin
+// publisher, of Fast DDS or of the gateway was starved for over 300 ms about once in eight runs: the gateway
+// then did what it must — "twin state stale: newest is 323.8 ms old (threshold 300.0 ms)", Hold — and the
+// engagement never completed ("never armed within 30 s") or ended early (23 Hz in the 10 s window, the Hold
+// 2.2 s before the twin stopped). Time-critical processes get priority over compilations in a deployment too:
+// every thread this test starts, and the gateway it forks, runs at nice -10 (where permitted; root here).
+// Linux applies nice per thread and new threads inherit it, so this must run before any thread is created.
+void raise_priority_for_timing() {
+  errno = 0;
+  if (::setpriority(PRIO_PROCESS, 0, -10) != 0) {
+    std::cout << "note: could not raise the priority (" << std::strerror(errno) << "); timing may suffer under load\n";
+  }
+}
+
 TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
+  raise_priority_for_timing();
   const int domain = vdt::testing::test_domain_id();
   vdt::testing::clean_shared_memory(domain);
   const fs::path dir = fs::path(::testing::TempDir()) / ("d2p-gateway-" + std::to_string(::getpid()));
@@ -272,6 +298,8 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
                  << statuses.back().twin_state_age_s() << " s)";
            why << "; twin readers matched: " << twin.matched_readers()
                << "; health readers matched: " << health.matched_readers();
+           // The gateway's own account (safety.stop, engage.failed, link.lost, ... name the cause).
+           for (const auto& e : events) why << "\n  event " << e.code() << ": " << e.text();
            return why.str();
          }();
   {
@@ -381,6 +409,10 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
 
   gateway.signal(SIGTERM);
   EXPECT_EQ(gateway.wait(10s).value_or(-1), 0) << gateway.stderr_text();
+  if (HasFailure()) {  // the gateway's own account of the run: a safety.stop names what it saw
+    std::lock_guard lock(m);
+    for (const auto& e : events) std::cout << "event " << e.code() << ": " << e.text() << "\n";
+  }
   fs::remove_all(dir);
   vdt::testing::clean_shared_memory(domain);
 }

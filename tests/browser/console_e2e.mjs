@@ -112,7 +112,10 @@ try {
   if (args.xr) {
     await page.waitForFunction(() => !document.getElementById('xr-button').disabled, { timeout: 5000 });
     await page.click('#xr-button');  // a real click: requestSession needs user activation
-    await page.waitForFunction(() => window.__vdt.xr && window.__vdt.xr.frames > 3, { timeout: 15000 });
+    await page.waitForFunction(() => window.__vdt.xr && window.__vdt.xr.frames > 3 && window.__vdt.xr.stereoSource,
+                               { timeout: 20000 });
+    await sleep(500);
+    await (await page.$('#view-canvas')).screenshot({ path: path.join(out, 'view-stereo.png') });
     result.xr = await page.evaluate(() => window.__vdt.xr);
     step('xr');
   }

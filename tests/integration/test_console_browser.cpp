@@ -4,8 +4,8 @@
 // the page shows the live twin and the rendered stream; holding W with the dead-man (Space) gives VELOCITY
 // commands at the command rate, releasing them a HOLD and nothing after; the same with a gamepad (LB and the
 // left stick, through a scripted navigator.getGamepads); the engage confirmation sends one
-// ENGAGE; every viewpoint renders; a WebXR session under IWER's emulated headset gets two views, one per eye,
-// IPD apart; a stopped twin is shown stale. Screenshots go to <build>/browser-artefacts/.
+// ENGAGE; every viewpoint renders; a WebXR session under IWER's emulated headset switches the renderer to
+// side-by-side stereo and gets two views, one per eye, IPD apart; a stopped twin is shown stale. Screenshots go to <build>/browser-artefacts/.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -221,6 +221,8 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
   EXPECT_NEAR(ipd, 0.063, 0.005);
   EXPECT_EQ(xr["viewports"][0]["width"], xr["viewports"][1]["width"]);
   EXPECT_NE(xr["viewports"][0]["x"], xr["viewports"][1]["x"]);
+  EXPECT_TRUE(xr["stereoSource"].get<bool>()) << "the session must have switched the renderer to stereo";
+  EXPECT_TRUE(std::filesystem::exists(artefacts / "view-stereo.png"));
 
   // The stopped twin was shown stale.
   EXPECT_TRUE(r["stale"]["banner"].get<bool>());

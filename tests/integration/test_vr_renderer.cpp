@@ -211,7 +211,19 @@ TEST_F(RendererTest, ViewpointSwitchingIsValidated) {
   vdt::testing::WsClient ws2(port, "/ws");
   ws2.send(R"({"view":"chase","zoom":3})");
   EXPECT_TRUE(ws2.receive_type("refused", 5s));
-  ws2.send(R"({"view":"chase"})");
+  vdt::testing::WsClient ws3(port, "/ws");
+  ws3.send(R"({"stereo":"yes"})");
+  EXPECT_TRUE(ws3.receive_type("refused", 5s));
+  // Stereo on request: frames of 2 x eye_width (960 x 1080 by default) side by side, then mono again.
+  vdt::testing::WsClient ws4(port, "/ws");
+  ws4.send(R"({"view":"chase","stereo":true})");
+  ASSERT_TRUE(vdt::testing::eventually([&] {
+    return json::parse(vdt::testing::http_get(port, "/status.json").body)["width"] == 1920;
+  }, 10s));
+  ws4.send(R"({"stereo":false})");
+  ASSERT_TRUE(vdt::testing::eventually([&] {
+    return json::parse(vdt::testing::http_get(port, "/status.json").body)["width"] == 640;
+  }, 10s));
 }
 
 TEST(RendererConfig, BadValuesStopTheStartNamingTheKey) {

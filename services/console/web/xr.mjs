@@ -1,5 +1,5 @@
-// WebXR immersive-vr: each eye of the headset shows its half of the renderer's side-by-side stereo frame (the
-// whole frame in both eyes when the stream is mono). The renderer draws both eyes with its own IPD and
+// WebXR immersive-vr: the renderer is switched to side-by-side stereo and each eye of the headset shows its half
+// of the frame (the whole frame in both eyes until the first stereo frame arrives). The renderer draws both eyes with its own IPD and
 // asymmetric frustums; the headset's pose is not sent back (no reprojection), so this is a fixed stereo
 // window, a first step, not a head-tracked view.
 const VS = `#version 300 es
@@ -15,6 +15,9 @@ export async function xrSupported() {
 
 export async function startXr(stream, report) {
   const session = await navigator.xr.requestSession('immersive-vr');
+  // The headset wants both eyes: ask the renderer for side-by-side stereo, and mono again when it ends.
+  stream.send({ stereo: true });
+  session.addEventListener('end', () => stream.send({ stereo: false }));
   const canvas = document.createElement('canvas');
   const gl = canvas.getContext('webgl2', { xrCompatible: true });
   await gl.makeXRCompatible?.();

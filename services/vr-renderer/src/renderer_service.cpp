@@ -44,7 +44,8 @@ std::int64_t wall_ns() { return runtime::wall_clock_ns(); }
 }  // namespace
 
 RendererService::RendererService(runtime::ServiceContext& ctx, const RendererConfig& config)
-    : ctx_(ctx), config_(config), viewpoint_(config.viewpoint), server_(config.bind_address, config.port) {
+    : ctx_(ctx), config_(config), viewpoint_(config.viewpoint), stereo_(config.pipeline.stereo),
+      server_(config.bind_address, config.port) {
   scene_.route_ned_m = config_.route_ned_m;
   scene_.stale_after_s = config_.stale_after_s;
   const auto vehicle = config_.vehicle_id;
@@ -113,13 +114,22 @@ void RendererService::on_control(const web::SessionPtr& s, std::string&& text, b
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return refuse("not a JSON object");
   for (const auto& [k, v] : j.items())
-    if (k != "view") return refuse("unknown field '" + k + "' (only 'view')");
-  const auto it = j.find("view");
-  if (it == j.end() || !it->is_string()) return refuse("field 'view' must be a string");
-  const auto vp = render::viewpoint_from(it->get<std::string>());
-  if (!vp) return refuse("unknown view '" + it->get<std::string>().substr(0, 32) + "' (chase, cockpit, ground, top)");
+    if (k != "view" && k != "stereo") return refuse("unknown field '" + k + "' (view, stereo)");
+  std::optional<render::Viewpoint> vp;
+  if (const auto it = j.find("view"); it != j.end()) {
+    if (!it->is_string()) return refuse("field 'view' must be a string");
+    vp = render::viewpoint_from(it->get<std::string>());
+    if (!vp) return refuse("unknown view '" + it->get<std::string>().substr(0, 32) + "' (chase, cockpit, ground, top)");
+  }
+  std::optional<bool> stereo;
+  if (const auto it = j.find("stereo"); it != j.end()) {
+    if (!it->is_boolean()) return refuse("field 'stereo' must be true or false");
+    stereo = it->get<bool>();
+  }
+  if (!vp && !stereo) return refuse("nothing asked: send view and/or stereo");
   std::lock_guard lock(mutex_);
-  viewpoint_ = *vp;
+  if (vp) viewpoint_ = *vp;
+  if (stereo) stereo_ = *stereo;
 }
 
 std::string RendererService::status_json() const {
@@ -128,9 +138,9 @@ std::string RendererService::status_json() const {
                          {"frames", frames_},
                          {"fps", fps_},
                          {"viewpoint", render::to_string(viewpoint_)},
-                         {"stereo", config_.pipeline.stereo},
-                         {"width", config_.pipeline.frame_width()},
-                         {"height", config_.pipeline.frame_height()},
+                         {"stereo", stereo_},
+                         {"width", last_width_},
+                         {"height", last_height_},
                          {"render_ms", last_render_ms_},
                          {"hud_ms", last_hud_ms_},
                          {"warp_ms", last_warp_ms_},
@@ -158,12 +168,12 @@ void RendererService::run() {
   const auto geometry = geometry::Geometry::load_file(geometry_file);
   const auto vehicle = render::build_vehicle_model(geometry);
   const auto world = render::build_world_model(config_.world);
-  render::FramePipeline pipeline(gl, vehicle, world, config_.pipeline);
+  auto settings = config_.pipeline;
+  auto pipeline = std::make_unique<render::FramePipeline>(gl, vehicle, world, settings);
   ctx_.log().info("vr.scene", {{"geometry", geometry_file.string()}, {"airframe_triangles", vehicle.airframe.triangle_count()},
                                {"world_triangles", world.solid.triangle_count()},
-                               {"frame", std::to_string(config_.pipeline.frame_width()) + "x" +
-                                             std::to_string(config_.pipeline.frame_height())},
-                               {"stereo", config_.pipeline.stereo}});
+                               {"frame", std::to_string(settings.frame_width()) + "x" + std::to_string(settings.frame_height())},
+                               {"stereo", settings.stereo}});
   if (!config_.save_dir.empty()) std::filesystem::create_directories(config_.save_dir);
 
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / config_.rate_hz));
@@ -190,6 +200,7 @@ void RendererService::run() {
     }
     render::SceneState scene;
     render::Viewpoint viewpoint;
+    bool stereo = false;
     {
       std::lock_guard lock(mutex_);
       scene_.twin_age_s = scene_.twin.valid ? std::chrono::duration<double>(now - twin_at_).count() : 1e9;
@@ -203,9 +214,16 @@ void RendererService::run() {
             2 * std::numbers::pi);
       scene = scene_;
       viewpoint = viewpoint_;
+      stereo = stereo_;
     }
     last = now;
-    pipeline.render(scene, viewpoint, frame);
+    if (stereo != settings.stereo) {  // a client switched mono/stereo: a framebuffer of the other size
+      settings.stereo = stereo;
+      pipeline = std::make_unique<render::FramePipeline>(gl, vehicle, world, settings);
+      ctx_.log().info("vr.mode", {{"stereo", stereo},
+                                  {"frame", std::to_string(settings.frame_width()) + "x" + std::to_string(settings.frame_height())}});
+    }
+    pipeline->render(scene, viewpoint, frame);
     ++frame_number;
     FrameHeader h;
     h.frame = frame_number;
@@ -245,6 +263,8 @@ void RendererService::run() {
     last_warp_ms_ = frame.times.warp_ms;
     last_encode_ms_ = frame.times.encode_ms;
     last_jpeg_bytes_ = frame.jpeg.size();
+    last_width_ = frame.width;
+    last_height_ = frame.height;
     sum_pipeline_ms_ += frame.times.render_ms + frame.times.hud_ms + frame.times.warp_ms + frame.times.encode_ms;
   }
   ctx_.log().info("vr.stopped", {{"frames", frames_}, {"idle_ticks", skipped_idle_}});

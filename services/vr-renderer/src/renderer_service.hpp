@@ -34,10 +34,12 @@ class RendererService {
   render::SceneState scene_;
   Clock::time_point twin_at_{}, physical_at_{};
   render::Viewpoint viewpoint_;
+  bool stereo_ = false;  // asked by a client (a WebXR session); the pipeline is rebuilt on a change
   std::string gl_summary_;
   std::uint64_t frames_ = 0, skipped_idle_ = 0;
   double last_render_ms_ = 0, last_encode_ms_ = 0, last_hud_ms_ = 0, last_warp_ms_ = 0, fps_ = 0;
   std::size_t last_jpeg_bytes_ = 0;
+  int last_width_ = 0, last_height_ = 0;
   double sum_pipeline_ms_ = 0;  // render + HUD + warp + JPEG, summed over every frame
   std::shared_ptr<const std::string> latest_jpeg_;
   web::Server server_;

@@ -78,6 +78,13 @@ RendererService::RendererService(runtime::ServiceContext& ctx, const RendererCon
   web::WebSocketHandlers ws;
   ws.max_message_bytes = 1024;
   ws.on_message = [this](const web::SessionPtr& s, std::string&& t, bool b) { on_control(s, std::move(t), b); };
+  ws.on_close = [this](const web::SessionPtr& s) {
+    std::lock_guard lock(mutex_);
+    if (stereo_owner_ == s->id()) {  // a headset page that went away without asking for mono again
+      stereo_ = config_.pipeline.stereo;
+      stereo_owner_ = 0;
+    }
+  };
   server_.websocket("/ws", std::move(ws));
   server_.mjpeg("/stream.mjpg");
   server_.origin_policy(web::OriginPolicy::loopback);
@@ -129,7 +136,10 @@ void RendererService::on_control(const web::SessionPtr& s, std::string&& text, b
   if (!vp && !stereo) return refuse("nothing asked: send view and/or stereo");
   std::lock_guard lock(mutex_);
   if (vp) viewpoint_ = *vp;
-  if (stereo) stereo_ = *stereo;
+  if (stereo) {
+    stereo_ = *stereo;
+    stereo_owner_ = s->id();
+  }
 }
 
 std::string RendererService::status_json() const {

@@ -35,6 +35,7 @@ class RendererService {
   Clock::time_point twin_at_{}, physical_at_{};
   render::Viewpoint viewpoint_;
   bool stereo_ = false;  // asked by a client (a WebXR session); the pipeline is rebuilt on a change
+  std::uint64_t stereo_owner_ = 0;  // the session that asked; its going away restores the configured mode
   std::string gl_summary_;
   std::uint64_t frames_ = 0, skipped_idle_ = 0;
   double last_render_ms_ = 0, last_encode_ms_ = 0, last_hud_ms_ = 0, last_warp_ms_ = 0, fps_ = 0;

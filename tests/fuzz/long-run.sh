@@ -20,9 +20,14 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDT_FU
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DVDT_WITH_BUS=OFF >/dev/null
 ninja -C "$build" $(printf '%s_fuzz ' "${targets[@]}")
 
-# Seeds: the shipped YAML files for the text parsers; MCAP and AeroDB seeds are written by the corpus test's
-# generator when present, else libFuzzer starts from nothing (it still finds the magic by itself).
+# Seeds: the shipped YAML files for the text parsers; the MCAP recordings and the AeroDB of the suite's corpus
+# test when its binary is given (VDT_CORPUS_TEST=<gcc build>/tests/test_parser_fuzz_corpus). Without them the
+# binary targets start from nothing: a 720 s mcap_reader run so (6.8 M inputs) reached only 229 edges.
 seeds=$build/fuzz/seeds
+if [ -n "${VDT_CORPUS_TEST:-}" ]; then
+  VDT_FUZZ_SEED_DIR=$seeds "$VDT_CORPUS_TEST" --gtest_filter='ParserFuzzCorpus.Mcap*:ParserFuzzCorpus.AeroDb' >/dev/null
+  cp "$seeds"/mcap_reader/* "$seeds/mcap_recover/" 2>/dev/null || true
+fi
 mkdir -p "$seeds/yaml_config" "$seeds/scenario_file" "$seeds/mcap_reader" "$seeds/mcap_recover" "$seeds/aerodb" \
          "$seeds/mavlink_parser"
 cp "$root"/config/*.yaml "$root"/config/vehicles/*.yaml "$seeds/yaml_config/"

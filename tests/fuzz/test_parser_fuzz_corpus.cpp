@@ -144,10 +144,24 @@ class Mutator {
   bool text_;
 };
 
+// VDT_FUZZ_SEED_DIR set: the seeds are also written to <dir>/<target>/ for the libFuzzer long run
+// (tests/fuzz/long-run.sh), which otherwise has to find the MCAP magic and the AeroDB's JSON by itself.
+void export_seeds(const char* name, const std::vector<Input>& seeds) {
+  const char* dir = std::getenv("VDT_FUZZ_SEED_DIR");
+  if (!dir) return;
+  const fs::path d = fs::path(dir) / name;
+  fs::create_directories(d);
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    std::ofstream(d / ("seed-" + std::to_string(i)), std::ios::binary)
+        .write(reinterpret_cast<const char*>(seeds[i].data()), static_cast<std::streamsize>(seeds[i].size()));
+  }
+}
+
 template <class Check>
 void run_corpus(const char* name, const std::vector<Input>& seeds, Check check, int count, bool text,
                 std::uint64_t seed) {
   ASSERT_FALSE(seeds.empty()) << name;
+  export_seeds(name, seeds);
   for (const Input& s : seeds) {
     const auto problem = check(Bytes(s));
     ASSERT_FALSE(problem) << name << " seed: " << *problem;

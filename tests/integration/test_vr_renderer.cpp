@@ -2,7 +2,8 @@
 // sequence and stamp) and reads the frames over the renderer's WebSocket and MJPEG stream. Checked: the EGL
 // platform and GL renderer are logged; each frame's header and the code drawn into its pixels name a state
 // the test published (sequence and stamp agree); a client that never reads does not slow a reading one;
-// MJPEG parts carry X-Sequence; viewpoint switching is validated; a bad config stops the start naming the key.
+// MJPEG parts carry X-Sequence; viewpoint and stereo switching are validated; --save-frames keeps the asked
+// number of frames; a bad config stops the start naming the key.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -224,6 +225,30 @@ TEST_F(RendererTest, ViewpointSwitchingIsValidated) {
   ASSERT_TRUE(vdt::testing::eventually([&] {
     return json::parse(vdt::testing::http_get(port, "/status.json").body)["width"] == 640;
   }, 10s));
+}
+
+// What a scenario run with the renderer attached does: keep a few frames, rendered though nobody watches.
+TEST_F(RendererTest, SavesAFewFramesWhenAsked) {
+  const auto frames = dir / "frames";
+  vdt::testing::ChildProcess saver(vdt::testing::program_path("vr-renderer"),
+                                   {"--config", (dir / "vr.yaml").string(), "--port", "0", "--save-frames",
+                                    frames.string(), "--save-max", "3"});
+  const auto count = [&] {
+    std::size_t n = 0;
+    if (std::filesystem::exists(frames))
+      for (const auto& e : std::filesystem::directory_iterator(frames)) n += e.path().extension() == ".jpg";
+    return n;
+  };
+  ASSERT_TRUE(vdt::testing::eventually([&] { return count() == 3; }, 30s)) << saver.stderr_text();
+  std::this_thread::sleep_for(3s);  // every 30th frame at 20 Hz: a fourth would come within 1.5 s
+  EXPECT_EQ(count(), 3u);
+  for (const auto& e : std::filesystem::directory_iterator(frames)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string jpeg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(vdt::render::read_frame_code(vdt::render::decode_jpeg_rgba(jpeg)).has_value()) << e.path();
+  }
+  saver.signal(SIGTERM);
+  EXPECT_EQ(saver.wait(10s), 0);
 }
 
 TEST(RendererConfig, BadValuesStopTheStartNamingTheKey) {

@@ -11,3 +11,7 @@ add_dependencies(test_multihost ${VDT_NETNS_PROGRAMS})
 
 vdt_add_test(test_bus_faults SOURCES test_bus_faults.cpp DEPS vdt_netns_site LABELS netns TIMEOUT 900)
 add_dependencies(test_bus_faults ${VDT_NETNS_PROGRAMS})
+
+# Each flies the whole system across four namespaces: alone, so that the twin is not starved of CPU by other
+# tests on a 2-core machine (it then reports DEGRADED and the gateway holds, as it should, but the square fails).
+set_tests_properties(test_multihost test_bus_faults PROPERTIES RUN_SERIAL TRUE)

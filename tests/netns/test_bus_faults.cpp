@@ -40,17 +40,17 @@ class BusFaults : public ::testing::Test {
   static void SetUpTestSuite() {
     if (geteuid() != 0) return;
     base_ = fs::path(VDT_BINARY_DIR) / "netns-test";
-    install_to(base_ / "install");
+    install_to(base_ / "install-faults");
   }
   void SetUp() override {
     if (geteuid() != 0) GTEST_SKIP() << "needs root (network namespaces)";
-    const auto etc = base_ / "install" / "etc" / "vdt";
+    const auto etc = base_ / "install-faults" / "etc" / "vdt";
     stale_s_ = yaml_number(etc / "d2p-gateway.yaml", "stale_threshold_s");
     hold_bound_m_ = yaml_number(etc / "d2p-gateway.yaml", "max_horizontal_lead_m");
   }
   // The twin host's launch file with flight-dynamics under libfaketime (its clock can be jumped).
   fs::path twin_launch_with_fake_clock(const fs::path& work, const faults::FakeClock& clock) {
-    std::ifstream in(base_ / "install" / "share" / "vdt" / "hosts" / "lan" / "twin.yaml");
+    std::ifstream in(base_ / "install-faults" / "share" / "vdt" / "hosts" / "lan" / "twin.yaml");
     std::stringstream ss;
     ss << in.rdbuf();
     std::string text = ss.str();
@@ -126,7 +126,7 @@ TEST_F(BusFaults, EachFaultIsSurvivedAndMeasured) {
   const std::string lab = "vdtfl";
   nlohmann::json figures = nlohmann::json::object();
   {
-    Site site(lab, base_ / "faults", base_ / "install", "lan");
+    Site site(lab, base_ / "faults", base_ / "install-faults", "lan");
     faults::FakeClock clock(site.work_dir() / "twin-clock");
     Observer obs(site);
     // The twin host from a copy of its installed launch file with flight-dynamics under libfaketime.
@@ -292,7 +292,7 @@ TEST_F(BusFaults, DiscoveryServersKilledAndRestarted) {
   const std::string lab = "vdtds";
   nlohmann::json figures;
   {
-    Site site(lab, base_ / "ds-faults", base_ / "install", "ds");
+    Site site(lab, base_ / "ds-faults", base_ / "install-faults", "ds");
     Observer obs(site, true);
     site.launch("operator");
     site.launch("twin");

@@ -18,7 +18,7 @@ TEST_P(Multihost, FliesTheSquareAcrossFourHosts) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root (network namespaces)";
   const std::string mode = GetParam();
   const fs::path base = fs::path(VDT_BINARY_DIR) / "netns-test";
-  const fs::path prefix = base / "install";
+  const fs::path prefix = base / "install-multihost";  // each test binary its own installation
   ASSERT_NO_THROW(install_to(prefix));
   ASSERT_TRUE(fs::exists(prefix / "share" / "vdt" / "hosts" / mode / "twin.yaml"));
   const std::string lab = "vdtmh";

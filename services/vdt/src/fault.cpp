@@ -35,7 +35,7 @@ struct FaultOptions {
   std::string netns, interface = "eth0", control_file;
   double duration_s = 10, probability = 0.2, recovery_timeout_s = 60;
   int burst_ms = 500, period_ms = 2000, pid = 0, signal = SIGKILL, offset_s = 0;
-  bool watch = true, json = false;
+  bool watch = true, json = false, this_host = false;
 };
 
 double since(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
@@ -106,6 +106,9 @@ void apply(const FaultOptions& o, app::StopSignal& stop, const std::function<voi
 int measure(const FaultOptions& o, Shared& shared, HealthWatch& watch);
 
 int run_fault(const FaultOptions& o, Shared& shared) {
+  const bool network = o.kind == "partition" || o.kind == "loss" || o.kind == "burst";
+  if (network && o.netns.empty() && !o.this_host)
+    throw std::invalid_argument("vdt fault " + o.kind + ": give --netns NS, or --this-host to cut this machine");
   HealthWatch watch;
   if (!o.watch) return measure(o, shared, watch);
   auto participant = join_bus(shared.bus, "fault");
@@ -190,9 +193,11 @@ void register_fault(CLI::App& root, Shared& shared) {
     });
   };
   auto net = [&](CLI::App* sub) {
-    sub->add_option("--netns", o->netns,
-                    "network namespace of the host (ip netns list); omitted: this host itself (then judge from "
-                    "another host: run with --no-watch)");
+    auto* ns = sub->add_option("--netns", o->netns, "network namespace of the host (ip netns list)");
+    // Cutting the machine vdt runs on must be asked for by name: it cuts the shell's own network too.
+    auto* self = sub->add_flag("--this-host", o->this_host,
+                               "cut this machine's own interface instead (judge from another host: --no-watch)");
+    ns->excludes(self);
     sub->add_option("--interface", o->interface, "the host's site interface")->capture_default_str();
   };
   auto* partition = cmd->add_subcommand("partition", "drop every packet on a host's site interface, then heal");

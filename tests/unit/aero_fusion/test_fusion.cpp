@@ -264,6 +264,29 @@ TEST_F(Fusion, ReportsEhkBetterThanEitherSourceAloneOnThisPair) {
   EXPECT_NE(summary_table(*result_).find("| CL_0 | hf (20) |"), std::string::npos) << summary_table(*result_);
 }
 
+// HF samples at beta 0 only say nothing about an odd coefficient (zero there by symmetry): not fused, the base
+// table kept, with the reason in the report.
+TEST(FusionRules, AnOddCoefficientWithoutHighFidelitySamplesOffBetaZeroKeepsTheBase) {
+  const fs::path dir = temp_dir("odd");
+  const auto base = aero::read_aerodb(kBase);
+  write_source(dir / "hf.csv", "hf", true, 0, 5, base.reference());  // the beta-0 sweep only
+  write_source(dir / "lf.csv", "lf", false, 120, 6, base.reference());
+  std::ofstream(dir / "spec.yaml") << spec_text();
+  const auto spec = load_spec(dir / "spec.yaml");
+  const auto result = train(spec);
+  ASSERT_EQ(result.tables.size(), 3u);
+  const auto& cy = result.tables[1];
+  ASSERT_EQ(aero::table_name(cy.table), "CY_0");
+  ASSERT_FALSE(cy.warnings.empty());
+  EXPECT_NE(cy.warnings[0].find("0 samples off beta 0"), std::string::npos) << cy.warnings[0];
+  const auto& kept = *result.db.find(*aero::parse_table_name("CY_0"));
+  const auto& original = *base.find(*aero::parse_table_name("CY_0"));
+  EXPECT_FALSE(kept.has_variance());
+  EXPECT_TRUE(std::equal(kept.data().begin(), kept.data().end(), original.data().begin()));
+  EXPECT_TRUE(result.db.find(*aero::parse_table_name("CL_0"))->has_variance()) << "an even coefficient is still fused";
+  fs::remove_all(dir);
+}
+
 TEST_F(Fusion, AdviceGoesWhereNoHighFidelitySampleIsAndSpreadsOut) {
   const auto cases = advise(*spec_, *result_);
   ASSERT_EQ(cases.size(), 3u);

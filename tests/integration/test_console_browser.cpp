@@ -180,12 +180,17 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
   EXPECT_LE(velocity, static_cast<int>(held_s * 20 * 1.3) + 2);
   // Then the gamepad (LB held, stick half right and forward): its own stream and its own hold.
   const double pad_press_ms = r["gamepad"]["press_ms"], pad_release_ms = r["gamepad"]["release_ms"];
+  // Between the two sticks, judged by order, not by a time window: the release may take more than 100 ms to
+  // reach the console on a loaded machine, but once the HOLD that ends the keyboard's stream is on the bus no
+  // VELOCITY may follow until the gamepad's press.
   int pad_velocity = 0, velocity_between = 0;
+  bool keyboard_held = false;
   for (const auto& x : h) {
     const double t_ms = x.wall_ns / 1e6;
+    if (x.command.kind() == msg::COMMAND_KIND_HOLD) keyboard_held = true;
     if (x.command.kind() != msg::COMMAND_KIND_VELOCITY) continue;
     if (t_ms >= pad_press_ms - 5 && t_ms <= pad_release_ms + 100) ++pad_velocity;
-    if (t_ms > release_ms + 100 && t_ms < pad_press_ms - 5) ++velocity_between;
+    if (keyboard_held && t_ms < pad_press_ms - 5) ++velocity_between;
   }
   const double pad_held_s = (pad_release_ms - pad_press_ms) / 1000.0;
   EXPECT_GE(pad_velocity, static_cast<int>(pad_held_s * 20 * 0.6)) << "gamepad held " << pad_held_s << " s";

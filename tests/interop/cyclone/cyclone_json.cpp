@@ -128,10 +128,24 @@ Json to_j(const vdt_msg_AeroDbAnnouncement& s) {
   return Json{VDT_F(db_id),      VDT_F(version),    VDT_F(format_version), VDT_F(checksum), VDT_F(uri),
               VDT_F(size_bytes), VDT_F(provenance), VDT_F(stamp_ns),       VDT_F(active)};
 }
+Json to_j(const dds_sequence_octet& s) {
+  Json j = Json::array();
+  for (uint32_t i = 0; i < s._length; ++i) j.push_back(static_cast<int64_t>(s._buffer[i]));
+  return j;
+}
+Json to_j(const vdt_msg_AeroDbContent& s) {
+  return Json{VDT_F(db_id), VDT_F(version), VDT_F(checksum), VDT_F(format_version), VDT_F(bytes)};
+}
+Json to_j(const vdt_msg_AeroDbSelection& s) {
+  return Json{VDT_F(vehicle_id), VDT_F(sequence_number), VDT_F(stamp_ns), VDT_F(operator_id), VDT_F(db_id), VDT_F(force)};
+}
 Json to_j(const vdt_msg_TrainingProgress& s) {
   return Json{VDT_F(job_id),        VDT_F(stamp_ns),       VDT_F(stage),          VDT_F(coefficient),
               VDT_F(iteration),     VDT_F(max_iterations), VDT_F(log_likelihood), VDT_F(validation_rmse),
-              VDT_F(fraction_done), VDT_F(detail)};
+              VDT_F(fraction_done), VDT_F(eta_s),          VDT_F(detail)};
+}
+Json to_j(const vdt_msg_TrainingRequest& s) {
+  return Json{VDT_F(job_id), VDT_F(stamp_ns), VDT_F(requester), VDT_F(spec_path)};
 }
 
 Json to_j(const vdt_msg_EngagementCommand& s) {
@@ -145,7 +159,7 @@ Json sample_to_json(const void* sample) {
   return to_j(*static_cast<const CType*>(sample));
 }
 
-const std::array<TypeEntry, 9> kTypes{{
+const std::array<TypeEntry, 12> kTypes{{
     {"VehicleState", &vdt_msg_VehicleState_desc, &sample_to_json<vdt_msg_VehicleState>},
     {"OperatorCommand", &vdt_msg_OperatorCommand_desc, &sample_to_json<vdt_msg_OperatorCommand>},
     {"ControlSetpoint", &vdt_msg_ControlSetpoint_desc, &sample_to_json<vdt_msg_ControlSetpoint>},
@@ -153,7 +167,10 @@ const std::array<TypeEntry, 9> kTypes{{
     {"ServiceHealth", &vdt_msg_ServiceHealth_desc, &sample_to_json<vdt_msg_ServiceHealth>},
     {"Event", &vdt_msg_Event_desc, &sample_to_json<vdt_msg_Event>},
     {"AeroDbAnnouncement", &vdt_msg_AeroDbAnnouncement_desc, &sample_to_json<vdt_msg_AeroDbAnnouncement>},
+    {"AeroDbContent", &vdt_msg_AeroDbContent_desc, &sample_to_json<vdt_msg_AeroDbContent>},
+    {"AeroDbSelection", &vdt_msg_AeroDbSelection_desc, &sample_to_json<vdt_msg_AeroDbSelection>},
     {"TrainingProgress", &vdt_msg_TrainingProgress_desc, &sample_to_json<vdt_msg_TrainingProgress>},
+    {"TrainingRequest", &vdt_msg_TrainingRequest_desc, &sample_to_json<vdt_msg_TrainingRequest>},
     {"EngagementCommand", &vdt_msg_EngagementCommand_desc, &sample_to_json<vdt_msg_EngagementCommand>},
 }};
 

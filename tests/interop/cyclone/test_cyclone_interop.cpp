@@ -186,8 +186,8 @@ TEST_F(CycloneInterop, CycloneObserverReadsEveryCatalogTopicFieldForField) {
     types.insert(std::string(msg::reflect::type_name<T>()));
     ++topics;
   });
-  EXPECT_EQ(topics, 11u) << "the catalog changed: check this test covers it";
-  EXPECT_EQ(types.size(), 9u) << "every top-level type of idl/ should have been observed";
+  EXPECT_EQ(topics, 14u) << "the catalog changed: check this test covers it";
+  EXPECT_EQ(types.size(), 12u) << "every top-level type of idl/ should have been observed";
 }
 
 // A Cyclone writer, our reader. The observer runs on its built-in configuration here, so both ways of joining

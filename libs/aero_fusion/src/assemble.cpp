@@ -60,7 +60,6 @@ aero::Table fuse_table(const aero::Table& base, const FusedModel& model, const A
   for (std::size_t i = 0; i < data.size(); ++i, walk.next()) {
     const double alpha = walk.coordinate(AxisKind::kAlpha, 0.0);
     const double beta = walk.coordinate(AxisKind::kBeta, 0.0);
-    const double mach = walk.coordinate(AxisKind::kMach, o.mach_reference);
     const double base_value = base.data()[i];
     const double w = fusion_weight(o.domain, alpha, id.term == aero::Term::kBase ? std::abs(beta) : 0.0);
     if (w == 0.0) {
@@ -70,7 +69,6 @@ aero::Table fuse_table(const aero::Table& base, const FusedModel& model, const A
     }
     // The base's change with Mach from the training data's Mach number, kept on top of the fused value.
     const double mach_increment = base_value - evaluate(base, walk.with(AxisKind::kMach, o.mach_reference));
-    (void)mach;
     double fused = 0.0, mse = 0.0;
     if (id.term == aero::Term::kBase) {
       const auto p = model.predict(Eigen::Vector2d(alpha, std::abs(beta)));

@@ -141,3 +141,46 @@ TEST(SurrogateTrainer, RunsATrainingRequestFromTheBusWithItsProgressSeenByAnObse
   fs::remove_all(dir);
   vdt::testing::clean_shared_memory(domain);
 }
+
+// The command line's overrides (the refinement loop's): another output and report folder, and CFD cases held out
+// of training by site; a malformed site is a usage error naming it.
+TEST(SurrogateTrainer, CommandLineOverridesOutputReportAndHoldout) {
+  const int domain = vdt::testing::test_domain_id();
+  vdt::testing::clean_shared_memory(domain);
+  const fs::path dir = fs::path(::testing::TempDir()) / ("trainer-cli-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path data = fs::path(VDT_SOURCE_DIR) / "data" / "aero";
+  std::ofstream(dir / "cfd.yaml")
+      << "training:\n"
+         "  database: {id: kp2-cli, version: 0.0.1}\n"
+         "  base: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string() << "\n"
+         "  output: " << (dir / "spec-output.json").string() << "\n"
+         "  report_dir: " << (dir / "spec-report").string() << "\n"
+         "  datasets:\n"
+         "    - {name: cfd, file: " << (data / "cfd" / "kp2-cfd.csv").string() << "}\n"
+         "    - {name: vlm, file: " << (data / "vlm" / "kp2-vlm.csv").string() << ", max_samples: 40}\n"
+         "  groups:\n"
+         "    - {term: \"0\", coefficients: [CL], high: cfd, low: [vlm]}\n"
+         "  domain: {alpha_deg: [-20, 30], beta_max_deg: 20, blend_deg: 5}\n"
+         "  kriging: {starts: 2, threads: 2}\n";
+  const std::string program = vdt::testing::program_path("surrogate-trainer");
+  auto bad = vdt::testing::run_program(program, {"--spec", (dir / "cfd.yaml").string(), "--holdout", "10deg",
+                                                 "--domain", std::to_string(domain)}, 30s);
+  EXPECT_EQ(bad.exit_code, 64) << bad.err;
+  EXPECT_NE(bad.err.find("'10deg'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("ALPHA_DEG:BETA_DEG"), std::string::npos) << bad.err;
+
+  auto r = vdt::testing::run_program(program, {"--spec", (dir / "cfd.yaml").string(), "--output",
+                                               (dir / "round" / "db.json").string(), "--report-dir",
+                                               (dir / "round" / "report").string(), "--holdout", "10:0", "--holdout",
+                                               "0:0", "--domain", std::to_string(domain)}, 120s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "spec-output.json"));
+  EXPECT_EQ(vdt::aero::read_aerodb(dir / "round" / "db.json").info().id, "kp2-cli");
+  std::ifstream in(dir / "round" / "report" / "report.json");
+  const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("\"holdout_samples\": 2"), std::string::npos) << report.substr(0, 2000);
+  fs::remove_all(dir);
+  vdt::testing::clean_shared_memory(domain);
+}

@@ -3,6 +3,9 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "vdt/aero_fusion/trainer.hpp"
@@ -16,8 +19,17 @@ struct JobOutcome {
   std::string summary;  // the report's table
 };
 
-// `base`, when not empty, replaces the spec's base database.
-JobOutcome run_job(const std::filesystem::path& spec_file, const std::filesystem::path& base, const std::string& command,
+// What the command line may change in a spec without editing it (the refinement loop trains one spec with
+// different held-out cases into different folders). Empty or unset fields keep the spec's own.
+struct JobOverrides {
+  std::filesystem::path base, output, report_dir;
+  std::optional<std::vector<std::pair<double, double>>> holdout_rad;  // (alpha, beta)
+};
+
+// "ALPHA_DEG:BETA_DEG" per item, or the single item "none"; throws std::invalid_argument naming the bad item.
+std::vector<std::pair<double, double>> parse_holdout(const std::vector<std::string>& items);
+
+JobOutcome run_job(const std::filesystem::path& spec_file, const JobOverrides& overrides, const std::string& command,
                    const aero_fusion::ProgressSink& progress);
 
 // A progress bar on a terminal, one line per tenth otherwise (a log file).

@@ -46,7 +46,8 @@ std::optional<std::string> check_request_path(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string spec_option, job_option, base_option;
+  std::string spec_option, job_option, base_option, output_option, report_option;
+  std::vector<std::string> holdout_option;
   std::filesystem::path spec_dir = ".";
   vdt::runtime::ServiceDefinition service;
   service.name = "surrogate-trainer";
@@ -55,6 +56,21 @@ int main(int argc, char** argv) {
     cli.add_option("--spec", spec_option, "run this training spec now and exit (else: serve TrainingRequests)");
     cli.add_option("--base", base_option, "the base AeroDB the fused tables are written into (default: the spec's)");
     cli.add_option("--job-id", job_option, "the job id its progress is published under (default: the spec's name)");
+    cli.add_option("--output", output_option, "the AeroDB written (default: the spec's output)");
+    cli.add_option("--report-dir", report_option, "the report's folder (default: the spec's report_dir)");
+    cli.add_option("--holdout", holdout_option,
+                   "ALPHA_DEG:BETA_DEG of an HF case kept out of training and reported, repeatable; replaces the "
+                   "spec's holdout list ('none' for an empty one)")
+        ->check(CLI::Validator(
+            [](std::string& item) {
+              try {
+                vdt::surrogate_trainer::parse_holdout({item});
+                return std::string();
+              } catch (const std::exception& e) {
+                return std::string(e.what());
+              }
+            },
+            "ALPHA_DEG:BETA_DEG"));
   };
   service.configure = [&](const vdt::config::Node& root) {
     if (auto s = root.find("surrogate_trainer")) {
@@ -63,6 +79,13 @@ int main(int argc, char** argv) {
     }
   };
   service.run = [&](vdt::runtime::ServiceContext& ctx) {
+    vdt::surrogate_trainer::JobOverrides overrides;
+    overrides.base = base_option;
+    if (!spec_option.empty()) {  // the command line's job only: a request from the bus runs its spec as written
+      overrides.output = output_option;
+      overrides.report_dir = report_option;
+      if (!holdout_option.empty()) overrides.holdout_rad = vdt::surrogate_trainer::parse_holdout(holdout_option);
+    }
     vdt::bus::Writer<msg::TrainingProgress> progress_writer(ctx.bus(), vdt::bus::topics::training_progress);
     const std::string command_line = [&] {
       std::string c;
@@ -88,7 +111,7 @@ int main(int argc, char** argv) {
       };
       ctx.log().info("training.started", {{"job", job_id}, {"spec", spec.string()}});
       try {
-        const auto out = vdt::surrogate_trainer::run_job(spec, base_option, command_line, publish);
+        const auto out = vdt::surrogate_trainer::run_job(spec, overrides, command_line, publish);
         publish({fusion::Stage::kDone, "", 1.0, 0.0, 0.0,
                  "wrote " + out.database.filename().string() + " (sha256:" + out.checksum.substr(0, 16) + "...)"});
         bar.finish();

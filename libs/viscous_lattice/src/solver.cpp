@@ -137,6 +137,26 @@ Solver::Solver(const std::vector<geometry::LiftingSurface>& surfaces, const geom
     }
   }
 
+  // Spanwise neighbours for the artificial viscosity: strips whose bound legs share a node. The lattice's legs
+  // run inboard to outboard on both sides, so two legs that start (or end) at the same node carry the same
+  // filament with opposite signs.
+  if (options_.artificial_viscosity < 0.0) throw ViscousLatticeError("artificial_viscosity must be >= 0");
+  const double node_tol = 1e-9 * std::max(1.0, reference.span_m);
+  auto same = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return (p - q).norm() < node_tol; };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const StripData& a = strip_[i];
+      const StripData& b = strip_[j];
+      const Eigen::Vector3d a0 = a.mid - 0.5 * a.leg, a1 = a.mid + 0.5 * a.leg;
+      const Eigen::Vector3d b0 = b.mid - 0.5 * b.leg, b1 = b.mid + 0.5 * b.leg;
+      double sign = 0.0;
+      if (same(a1, b0) || same(a0, b1)) sign = 1.0;
+      if (same(a0, b0) || same(a1, b1)) sign = -1.0;
+      if (sign == 0.0) continue;
+      strip_[i].neighbours.emplace_back(static_cast<int>(j), sign);
+      strip_[j].neighbours.emplace_back(static_cast<int>(i), sign);
+    }
+
   const double core = lattice_.options.vortex_core_fraction;
   cx_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   cy_ = cz_ = mx_ = my_ = mz_ = cx_;
@@ -173,7 +193,7 @@ Solver::State Solver::state_of(const FlightCondition& c) const {
 }
 
 Eigen::VectorXd Solver::update(const State& s, const Eigen::VectorXd& g, std::vector<StripState>* out,
-                               int* clamped) const {
+                               int* clamped, int* viscous) const {
   const Eigen::Index n = g.size();
   const Eigen::VectorXd wx = cx_ * g, wy = cy_ * g, wz = cz_ * g;
   const Eigen::Vector3d ref = lattice_.reference.moment_reference_point_m;
@@ -197,6 +217,20 @@ Eigen::VectorXd Solver::update(const State& s, const Eigen::VectorXd& g, std::ve
     if ((re < lo || re > hi) && clamped) ++*clamped;
     const airfoil::Coefficients k = d.family->at(alpha, re, airfoil::PolarFamily::OutsideRe::kClamp);
     gn[i] = d.sign * 0.5 * speed * d.c * k.cl;
+    if (options_.artificial_viscosity > 0.0) {
+      // The slope over +-1 deg: the polars are piecewise linear between XFOIL's points, a narrower difference
+      // would switch on and off at every kink.
+      constexpr double h = kPi / 180.0;
+      const double slope = (d.family->at(wrap_pi(alpha + h), re, airfoil::PolarFamily::OutsideRe::kClamp).cl -
+                            d.family->at(wrap_pi(alpha - h), re, airfoil::PolarFamily::OutsideRe::kClamp).cl) / (2.0 * h);
+      if (slope < 0.0) {
+        const double mu = options_.artificial_viscosity * -slope / (2.0 * kPi);
+        double laplacian = 0.0;
+        for (const auto& [j, sj] : d.neighbours) laplacian += sj * g[j] - g[i];
+        gn[i] += mu * laplacian;
+        if (viscous) ++*viscous;
+      }
+    }
     if (out) {
       StripState& o = (*out)[static_cast<std::size_t>(i)];
       o.alpha_eff_rad = alpha;
@@ -297,7 +331,7 @@ Result Solver::run(const State& s, Eigen::VectorXd g) const {
   };
   int clamped = 0;
   double w = options_.relaxation;
-  Eigen::VectorXd gn = update(s, g, nullptr, nullptr);
+  Eigen::VectorXd gn = update(s, g, nullptr, nullptr, nullptr);
   double res = residual_of(g, gn), prev = res;
   int it = 0;
   for (; it < options_.max_iterations && !(res < options_.tolerance); ++it) {
@@ -305,7 +339,7 @@ Result Solver::run(const State& s, Eigen::VectorXd g) const {
         options_.scheme == Scheme::kPreconditioned ? Eigen::VectorXd(jlin_.solve(gn - g)) : Eigen::VectorXd(gn - g);
     // jlin_ is the Jacobian of gamma - gamma_new, so its inverse applied to (gamma_new - gamma) is the step.
     g += w * step;
-    gn = update(s, g, nullptr, nullptr);
+    gn = update(s, g, nullptr, nullptr, nullptr);
     res = residual_of(g, gn);
     if (res > prev) w = std::max(options_.min_relaxation, 0.5 * w);
     prev = res;
@@ -323,7 +357,7 @@ Result Solver::run(const State& s, Eigen::VectorXd g) const {
       for (Eigen::Index j = 0; j < n; ++j) {
         Eigen::VectorXd gp = g;
         gp[j] += h;
-        jac.col(j) = ((gp - update(s, gp, nullptr, nullptr)) - rv) / h;
+        jac.col(j) = ((gp - update(s, gp, nullptr, nullptr, nullptr)) - rv) / h;
       }
       const Eigen::VectorXd dx = -jac.partialPivLu().solve(rv);
       const double r0 = rv.norm();
@@ -331,7 +365,7 @@ Result Solver::run(const State& s, Eigen::VectorXd g) const {
       bool moved = false;
       for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
         const Eigen::VectorXd gt = g + lambda * dx;
-        const Eigen::VectorXd gnt = update(s, gt, nullptr, nullptr);
+        const Eigen::VectorXd gnt = update(s, gt, nullptr, nullptr, nullptr);
         if ((gt - gnt).norm() < (1.0 - 1e-4 * lambda) * r0 && gt.allFinite()) {
           g = gt;
           gn = gnt;
@@ -347,22 +381,24 @@ Result Solver::run(const State& s, Eigen::VectorXd g) const {
         // At a kink of the piecewise-linear polars Newton's direction can fail the line search: take a small
         // preconditioned fixed-point step instead and go on.
         g += 0.1 * Eigen::VectorXd(jlin_.solve(gn - g));
-        gn = update(s, g, nullptr, nullptr);
+        gn = update(s, g, nullptr, nullptr, nullptr);
         res = residual_of(g, gn);
         if (res < best_res) best = g, best_res = res;
       }
     }
     if (best_res < res) {
       g = best;
-      gn = update(s, g, nullptr, nullptr);
+      gn = update(s, g, nullptr, nullptr, nullptr);
       res = best_res;
     }
   }
   r.residual = res;
   r.converged = res < options_.tolerance && g.allFinite();
   r.gamma = g;
-  update(s, g, &r.strips, &clamped);
+  int viscous = 0;
+  update(s, g, &r.strips, &clamped, &viscous);
   r.re_clamped_strips = clamped;
+  r.viscous_strips = viscous;
   for (const auto& st : r.strips) r.extrapolated_strips += st.extrapolated ? 1 : 0;
   forces(s, r);
   return r;

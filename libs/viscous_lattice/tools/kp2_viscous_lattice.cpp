@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", o.max_iterations, "first-stage iterations");
   app.add_option("--newton-iterations", o.newton_iterations, "damped-Newton iterations after a failed first stage");
   app.add_option("--tolerance", o.tolerance, "max |gamma_new - gamma| / max |gamma|");
+  app.add_option("--artificial-viscosity", o.artificial_viscosity,
+                 "Chattot's spanwise artificial viscosity on strips past stall (0: none)");
   app.add_flag("!--no-rates", rates, "skip the rate and control samples");
   CLI11_PARSE(app, argc, argv);
   o.lattice.spanwise_by_surface["tip_plate"] = plate;
@@ -173,7 +175,8 @@ int main(int argc, char** argv) {
         << " --output-dir " << out_dir << " --samples " << samples << " --seed " << seed << " --spanwise "
         << o.lattice.spanwise << " --plate-spanwise " << plate << " --speed " << o.airspeed_mps << " --relaxation "
         << o.relaxation << " --max-iterations " << o.max_iterations << " --newton-iterations " << o.newton_iterations
-        << " --tolerance " << o.tolerance << (rates ? "" : " --no-rates");
+        << " --tolerance " << o.tolerance << " --artificial-viscosity " << o.artificial_viscosity
+        << (rates ? "" : " --no-rates");
     ds.header.command = cmd.str();
     ds.header.description =
         "Viscous (nonlinear) vortex lattice, Vortex Step Method (libs/viscous_lattice): one horseshoe per strip of "
@@ -194,7 +197,9 @@ int main(int argc, char** argv) {
                                               aero_data::format_double(o.min_relaxation) + ", max " +
                                               std::to_string(o.max_iterations) + "; then damped Newton max " +
                                               std::to_string(o.newton_iterations) + "; tolerance " +
-                                              aero_data::format_double(o.tolerance));
+                                              aero_data::format_double(o.tolerance) +
+                                              "; Chattot artificial viscosity " +
+                                              aero_data::format_double(o.artificial_viscosity) + " past stall");
     for (const auto& s : sources)
       ds.header.set_provenance("polar." + std::filesystem::path(s.file).filename().string(), "sha256 " + s.sha256);
     ds.header.set_provenance("sampling", "Latin hypercube alpha [-20,30] deg x beta [0,20] deg, seed " +

@@ -174,6 +174,32 @@ TEST(ViscousLattice, StallingPolarGivesCLmaxAndDrop) {
   EXPECT_NEAR(nl.solve(a4).CL() / nl.solve(a2).CL(), 2.0, 0.04);
 }
 
+// 2b. Chattot's artificial viscosity acts only on strips past their section stall: attached solutions are the
+// same with and without it, and in deep stall it reports where it acted and smooths the circulation.
+TEST(ViscousLattice, ArtificialViscosityActsOnlyPastStall) {
+  auto with_mu = [](double mu) {
+    auto o = opts(16);
+    o.artificial_viscosity = mu;
+    return Solver({wing("w", 2.0, 0.3, 0.3, 0.0)}, ref(0.6, 2.0, 0.3), synthetic_set(12.0, 0.0, true), o);
+  };
+  const Solver plain = with_mu(0.0), viscous = with_mu(1.0);
+  vlm::FlightCondition attached;
+  attached.alpha_rad = 4 * kDeg;
+  const auto a0 = plain.solve(attached), a1 = viscous.solve(attached);
+  ASSERT_TRUE(a0.converged && a1.converged);
+  EXPECT_EQ(a1.viscous_strips, 0);
+  EXPECT_NEAR(a1.CL(), a0.CL(), 1e-12);
+  vlm::FlightCondition stalled;
+  stalled.alpha_rad = 18 * kDeg;
+  const auto s1 = viscous.solve(stalled);
+  EXPECT_GT(s1.viscous_strips, 0);
+  EXPECT_EQ(plain.solve(stalled).viscous_strips, 0);
+  auto bad = opts(16);
+  bad.artificial_viscosity = -1.0;
+  EXPECT_THROW(Solver({wing("w", 2.0, 0.3, 0.3, 0.0)}, ref(0.6, 2.0, 0.3), synthetic_set(12.0, 0.0, true), bad),
+               viscous_lattice::ViscousLatticeError);
+}
+
 // 3. Profile drag adds to the induced drag: CD = CD_induced + CD_profile, the profile part ~ cd S_wet/S, and
 // CD rises by it.
 TEST(ViscousLattice, ProfileDragAddsToInducedDrag) {

@@ -41,6 +41,12 @@ struct Options {
   int max_iterations = 150;     // first stage
   int newton_iterations = 30;   // damped Newton (finite-difference Jacobian, backtracking) if the first fails
   double tolerance = 1e-5;      // max |gamma_new - gamma| / max(max |gamma|, 1e-3 c_ref)
+  // Chattot's spanwise artificial viscosity (docs/VISCOUS_LATTICE.md): a strip past its section stall gets
+  // mu_i sum_j (s_ij gamma_j - gamma_i) over the strips it shares a bound-leg node with (s_ij the filament's
+  // continuity sign), mu_i = artificial_viscosity * max(0, -dcl/dalpha_i) / (2 pi). Zero in attached flow, so
+  // attached solutions are unchanged; 0 switches it off. It damps the spanwise saw-tooth of strips on either side
+  // of cl max, at the price of choosing the smooth one of the several post-stall solutions.
+  double artificial_viscosity = 0.0;
 };
 
 // Glauert's thin-airfoil flap: a hinge at chord fraction x_h (flap chord E = 1 - x_h) shifts the section's
@@ -72,6 +78,7 @@ struct Result {
   std::string scheme;       // "fixed-point", "fixed-point+newton"
   int extrapolated_strips = 0;
   int re_clamped_strips = 0;
+  int viscous_strips = 0;   // strips past their section stall, where the artificial viscosity acted
   Eigen::VectorXd gamma;
   std::vector<StripState> strips;
   double CL() const { return c[vlm::kCL]; }
@@ -109,11 +116,13 @@ class Solver {
     const airfoil::PolarFamily* family = nullptr;
     std::vector<std::pair<int, double>> control_gains;  // (control input index, gain * tau)
     std::vector<double> control_dcm;                    // per input: gain * dcm/ddelta
+    std::vector<std::pair<int, double>> neighbours;     // (strip, continuity sign) sharing a bound-leg node
   };
   using State = vlm::FreestreamState;
   State state_of(const FlightCondition& c) const;
   // gamma_new of every strip for the given gamma; fills strip states when `out` is given.
-  Eigen::VectorXd update(const State& s, const Eigen::VectorXd& g, std::vector<StripState>* out, int* clamped) const;
+  Eigen::VectorXd update(const State& s, const Eigen::VectorXd& g, std::vector<StripState>* out, int* clamped,
+                         int* viscous) const;
   void forces(const State& s, Result& r) const;
   Eigen::VectorXd linear_start(const State& s) const;
   Result run(const State& s, Eigen::VectorXd g) const;

@@ -43,7 +43,7 @@ endif()
 
 vdt_add_test(test_flight_dynamics SOURCES test_flight_dynamics.cpp
   DEPS vdt::bus vdt::aero vdt::test_support LABELS integration TIMEOUT 240)
-add_dependencies(test_flight_dynamics flight-dynamics aerodb-service kp2_aerodb)
+add_dependencies(test_flight_dynamics flight-dynamics aerodb-service kp2_aerodb vdt)
 
 # d2p-gateway as a real process: the test plays the twin (VehicleState 100 Hz, ServiceHealth) on its DDS domain
 # and a scripted PX4 on a loopback UDP socket whose kernel-chosen port goes into a temporary config.

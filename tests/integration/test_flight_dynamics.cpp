@@ -314,6 +314,21 @@ TEST_F(FlightDynamics, FliesOnTheAeroDbFromAerodbServiceAndSwapsByTheRules) {
   ASSERT_TRUE(eventually([&] { return event_for(forced, "aerodb.swapped").has_value(); }, 10s));
   EXPECT_TRUE(eventually([&] { return std::string(last().aerodb_version().c_str()) == "kp2@" + handbook.info().version; }, 5s));
 
+  // The operator's tool: `vdt aerodb list` shows both offers and the twin's database; `vdt aerodb select` in
+  // flight without --force comes back refused, with the reason and exit code 1, and with --force swaps.
+  const auto vdt = vdt::testing::program_path("vdt");
+  const auto listed = vdt::testing::run_program(vdt, {"aerodb", "list", "--json"}, 30s);
+  EXPECT_EQ(listed.exit_code, 0) << listed.err;
+  EXPECT_NE(listed.out.find("\"kp2-alt\""), std::string::npos) << listed.out.substr(0, 500);
+  EXPECT_NE(listed.out.find("\"kp2-t\":\"kp2@"), std::string::npos) << listed.out.substr(0, 500);
+  const auto refused = vdt::testing::run_program(vdt, {"aerodb", "select", "kp2-alt", "-v", "kp2-t"}, 30s);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.out.find("refused in flight"), std::string::npos) << refused.out;
+  const auto forced_cli = vdt::testing::run_program(vdt, {"aerodb", "select", "kp2-alt", "-v", "kp2-t", "--force"}, 30s);
+  EXPECT_EQ(forced_cli.exit_code, 0) << forced_cli.out << forced_cli.err;
+  EXPECT_NE(forced_cli.out.find("swapped  kp2-t"), std::string::npos) << forced_cli.out;
+  EXPECT_TRUE(eventually([&] { return std::string(last().aerodb_version().c_str()) == "kp2-alt@2.0"; }, 5s));
+
   fd.signal(SIGTERM);
   aerodb.signal(SIGTERM);
   EXPECT_EQ(fd.wait(10s).value_or(-1), 0) << fd.stderr_text();

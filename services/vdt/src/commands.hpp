@@ -28,5 +28,6 @@ void register_export(CLI::App& root, Shared& shared);
 void register_report(CLI::App& root, Shared& shared);
 void register_fly(CLI::App& root, Shared& shared);
 void register_fault(CLI::App& root, Shared& shared);
+void register_aerodb(CLI::App& root, Shared& shared);
 
 }  // namespace vdt::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   vdt::cli::register_report(cli, shared);
   vdt::cli::register_fly(cli, shared);
   vdt::cli::register_fault(cli, shared);
+  vdt::cli::register_aerodb(cli, shared);
   return vdt::app::run_guarded("vdt", [&]() -> int {
     try {
       cli.parse(argc, argv);

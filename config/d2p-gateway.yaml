@@ -13,6 +13,11 @@ d2p_gateway:
     sysid: 255
     compid: 190
   stream_rate_hz: 30                   # the seed's D2P rate; PX4 needs >= 2 Hz
+  setpoint_trigger: twin_arrival       # twin_arrival: each stream slot's setpoint leaves on the arrival of the twin
+                                       # sample that falls due (timer fallback if none) | timer: a fixed 30 Hz tick
+                                       # samples the newest twin state (docs/D2P_GATEWAY.md, measured both ways)
+  twin_arrival_grace: 0.3              # twin_arrival: the fallback sends this fraction of a period after the slot
+                                       # is due (0.05..0.45; 0.3 = 10 ms at 30 Hz)
   type_mask: position_velocity_yaw     # position_velocity_yaw (0x09C0) | velocity_yaw (0x09C7) | position_yaw (0x09F8)
   firmware_limits:                     # the aircraft's envelope; no setpoint ever exceeds it
     max_horizontal_speed_mps: 3.0      # MPC_XY_VEL_MAX (the seed's firmware limit)

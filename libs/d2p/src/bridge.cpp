@@ -34,6 +34,16 @@ void positive(const char* name, nanoseconds d) {
 }
 }  // namespace
 
+std::string to_string(SetpointTrigger t) {
+  switch (t) {
+    case SetpointTrigger::timer:
+      return "timer";
+    case SetpointTrigger::twin_arrival:
+      return "twin_arrival";
+  }
+  return "setpoint trigger " + std::to_string(static_cast<int>(t));
+}
+
 void BridgeConfig::validate() const {
   if (vehicle_id.empty()) throw D2pError("vehicle_id: must not be empty");
   if (own_system == 0 || own_component == 0) throw D2pError("gateway sysid/compid: 0 is a broadcast address");
@@ -45,6 +55,14 @@ void BridgeConfig::validate() const {
   // PX4 needs >= 2 Hz as proof of life; far above 100 Hz would flood a radio link.
   if (!std::isfinite(stream_rate_hz) || stream_rate_hz < 2.0 || stream_rate_hz > 200.0) {
     throw D2pError("stream_rate_hz = " + std::to_string(stream_rate_hz) + ": must lie in 2..200");
+  }
+  if (setpoint_trigger != SetpointTrigger::timer && setpoint_trigger != SetpointTrigger::twin_arrival) {
+    throw D2pError("setpoint_trigger = " + to_string(setpoint_trigger) + ": must be timer or twin_arrival");
+  }
+  // Below one half: a slot's fallback must come before the next slot's window opens (due + period / 2).
+  if (!std::isfinite(twin_arrival_grace) || twin_arrival_grace < 0.05 || twin_arrival_grace > 0.45) {
+    throw D2pError("twin_arrival_grace = " + std::to_string(twin_arrival_grace) +
+                   ": must lie in 0.05..0.45 (a fraction of the stream period)");
   }
   check_type_mask(type_mask);
   limits.validate();
@@ -68,6 +86,9 @@ Bridge::Bridge(BridgeConfig config, const Instant& start, std::optional<mavlink:
                                 .reject_zero_source = true},
               std::move(verifier)),
       start_(start),
+      period_(static_cast<std::int64_t>(std::llround(1e9 / config_.stream_rate_hz))),
+      grace_(static_cast<std::int64_t>(std::llround(static_cast<double>(period_.count()) * config_.twin_arrival_grace))),
+      slot_due_(start.steady),
       next_heartbeat_(start.steady),
       next_timesync_(start.steady) {
   if (!config_.require_twin_health) {
@@ -126,10 +147,35 @@ void Bridge::set_state(EngagementState s, const Instant&, BridgeOutput& out, con
   out.event(sev, "engagement." + to_string(s), to_string(from) + " -> " + to_string(s) + (why.empty() ? "" : ": " + why));
 }
 
-void Bridge::on_twin_state(const TwinSample& twin, const Instant& now) {
+void Bridge::on_twin_state(const TwinSample& twin, const Instant& now, BridgeOutput& out) {
   if (twin_ && twin.stamp_ns < twin_->stamp_ns) return;  // an older sample (another writer, or reordered)
   twin_ = twin;
   twin_received_ = now.steady;
+  if (config_.setpoint_trigger != SetpointTrigger::twin_arrival || !streaming_state()) return;
+  if (now.steady < slot_due_ - period_ / 2) return;  // the next slot's window has not opened yet
+  serve_slot(now, out);
+}
+
+std::chrono::nanoseconds Bridge::tick_phase() const noexcept {
+  return config_.setpoint_trigger == SetpointTrigger::twin_arrival ? grace_ : nanoseconds::zero();
+}
+
+void Bridge::serve_slot(const Instant& now, BridgeOutput& out) {
+  stream_setpoint(now, out);
+  slot_due_ += period_;
+  // Normally the next window opens after now (grace < period / 2). After a stall it may already have passed:
+  // skip such slots rather than sending a burst.
+  while (slot_due_ - period_ / 2 <= now.steady) {
+    slot_due_ += period_;
+    ++slots_skipped_;
+  }
+}
+
+void Bridge::align_slot(const Instant& now) {
+  // The first slot of the grid start + k * period whose fallback (due + grace) is still ahead.
+  const nanoseconds since = now.steady - start_.steady;
+  const std::int64_t k = since < grace_ ? 0 : (since - grace_) / period_ + 1;
+  slot_due_ = start_.steady + k * period_;
 }
 
 void Bridge::on_twin_health(bool healthy, const std::string& detail, const Instant& now, BridgeOutput& out) {
@@ -170,6 +216,7 @@ void Bridge::engage(const Instant& now, BridgeOutput& out) {
   ack_accepted_ = false;
   engagement_lost_since_.reset();
   twin_flew_while_engaged_ = false;
+  align_slot(now);
   set_state(EngagementState::streaming, now, out, "streaming setpoints before the Offboard switch");
 }
 
@@ -285,17 +332,17 @@ void Bridge::advance(const Instant& now, BridgeOutput& out) {
   }
 }
 
-void Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
+bool Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   if (auto p = twin_problem(now)) {
     safety_stop(*p, now, out);
-    return;
+    return false;
   }
   if (!monitor_.link_up(now.steady)) {
     // The aircraft cannot be seen, so neither the lead nor the engagement can be checked. PX4 leaves Offboard on
     // its own after COM_OF_LOSS_T; the Hold asked here wins if the uplink still works. Resuming needs an ENGAGE,
     // because the aircraft will not be where the twin thinks it is.
     safety_stop("aircraft link lost: no telemetry for " + ms_text(config_.telemetry_timeout), now, out);
-    return;
+    return false;
   }
   const AircraftState& a = telemetry_.state();
   const bool pre_engaged = state_ != EngagementState::engaged && state_ != EngagementState::taking_off;
@@ -305,11 +352,11 @@ void Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   const ShapeResult r = shaper_.shape(*twin_, offset_, aircraft_position);
   if (r.refusal == ShapeRefusal::non_finite_twin || r.refusal == ShapeRefusal::non_finite_offset) {
     safety_stop("twin state not finite", now, out);
-    return;
+    return false;
   }
   if (!r.setpoint) {
     ++setpoints_withheld_;  // the aircraft's position is unknown: a position lead cannot be bounded
-    return;
+    return false;
   }
   last_twin_age_s_ = seconds(twin_age(now));
   send(to_mavlink(*r.setpoint, boot_ms(now), config_.aircraft_system, config_.aircraft_component), out);
@@ -317,6 +364,7 @@ void Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   ++setpoints_sent_;
   ++streamed_since_start_;
   out.setpoint_sent(*r.setpoint, setpoint_sequence_++, now);
+  return true;
 }
 
 void Bridge::periodic(const Instant& now, BridgeOutput& out) {
@@ -358,7 +406,16 @@ void Bridge::tick(const Instant& now, BridgeOutput& out) {
     auto_engaged_ = true;
     engage(now, out);
   }
-  if (streaming_state()) stream_setpoint(now, out);
+  if (streaming_state()) {
+    if (config_.setpoint_trigger == SetpointTrigger::timer) {
+      stream_setpoint(now, out);
+    } else if (now.steady >= slot_due_ + grace_) {
+      // No twin sample served this slot: the timer fallback keeps the stream alive from the newest state.
+      const std::uint64_t before = setpoints_sent_;
+      serve_slot(now, out);
+      setpoints_by_fallback_ += setpoints_sent_ - before;
+    }
+  }
   if (state_ == EngagementState::streaming) {
     const auto needed = static_cast<std::uint64_t>(std::ceil(config_.stream_rate_hz * seconds(config_.pre_stream) - 1e-9));
     if (now.steady - stream_start_ >= config_.pre_stream && streamed_since_start_ >= needed) {
@@ -418,6 +475,8 @@ LinkReport Bridge::report(const Instant& now) {
   r.telemetry_loss_ratio = monitor_.telemetry_loss_ratio();
   r.round_trip_time_s = monitor_.round_trip_time_s().value_or(-1.0);
   r.twin_state_age_s = last_twin_age_s_;
+  r.setpoints_by_fallback = setpoints_by_fallback_;
+  r.slots_skipped = slots_skipped_;
   r.sync_position_error_m = monitor_.sync_position_error_m();
   r.sync_velocity_error_mps = monitor_.sync_velocity_error_mps();
   r.mavlink_errors = parser_.stats().errors();

@@ -80,6 +80,10 @@ GatewayConfig read_config(const config::Node& root) {
     b.own_component = mavlink_id(*g, "compid", b.own_component);
   }
   b.stream_rate_hz = s.get_in("stream_rate_hz", 2.0, 200.0, b.stream_rate_hz);
+  b.setpoint_trigger = s.get_choice("setpoint_trigger", {"twin_arrival", "timer"}, d2p::to_string(b.setpoint_trigger)) == "timer"
+                           ? d2p::SetpointTrigger::timer
+                           : d2p::SetpointTrigger::twin_arrival;
+  b.twin_arrival_grace = s.get_in("twin_arrival_grace", 0.05, 0.45, b.twin_arrival_grace);
   const std::string mask = s.get_choice("type_mask", {"position_velocity_yaw", "velocity_yaw", "position_yaw"},
                                         "position_velocity_yaw");
   b.type_mask = mask == "velocity_yaw"   ? d2p::masks::velocity_yaw

@@ -59,11 +59,12 @@ struct EventRecord {
 
 struct Gateway::Impl {
   struct Channel {
-    Channel(const VehicleEndpoint& e, const GatewayConfig& config, const std::optional<mavlink::SigningKey>& key)
+    Channel(const VehicleEndpoint& e, const GatewayConfig& config, const std::optional<mavlink::SigningKey>& key,
+            const d2p::Instant& start)
         : endpoint(e),
           endpoint_text("udp:" + mavlink_router::to_string(e.aircraft)),
           socket(config.allow_remote ? mavlink_router::Ipv4Address{0, 0} : mavlink_router::loopback(0)),
-          bridge(config.bridge_for(e), clock_now(),
+          bridge(config.bridge_for(e), start,
                  key ? std::optional<mavlink::Signer>(mavlink::Signer(*key, 0)) : std::nullopt,
                  key ? std::optional<mavlink::SignatureVerifier>(mavlink::SignatureVerifier(*key)) : std::nullopt) {}
 
@@ -146,7 +147,7 @@ struct Gateway::Impl {
         setpoint_writer(p, bus::topics::control_setpoint),
         status_writer(p, bus::topics::link_status) {
     for (const auto& v : config.vehicles) {
-      channels.push_back(std::make_unique<Channel>(v, config, key));
+      channels.push_back(std::make_unique<Channel>(v, config, key, start));
       index.emplace(v.vehicle_id, channels.back().get());
     }
     twin_reader.emplace(p, bus::topics::twin_state, [this](const msg::VehicleState& s, const bus::SampleMeta& m) {
@@ -154,8 +155,8 @@ struct Gateway::Impl {
       const auto it = index.find(std::string(s.vehicle_id().c_str()));
       if (it == index.end()) return;
       const d2p::TwinSample t = twin_sample(s);
-      std::lock_guard lock(it->second->mutex);
-      it->second->bridge.on_twin_state(t, clock_now());
+      // With the twin_arrival trigger the setpoint leaves from here, on this listener thread.
+      with(*it->second, [&](d2p::Bridge& b, Output& out) { b.on_twin_state(t, clock_now(), out); });
     });
     command_reader.emplace(p, bus::topics::engagement_command, [this](const msg::EngagementCommand& c, const bus::SampleMeta& m) {
       if (!m.valid_data) return;
@@ -280,6 +281,8 @@ struct Gateway::Impl {
   GatewayConfig config;
   GatewayHooks hooks;
   std::optional<mavlink::SigningKey> key;
+  // Every bridge's slot grid (start + k * period) and the stream thread's ticks share this origin.
+  const d2p::Instant start = clock_now();
   std::atomic<std::uint64_t> send_failures{0};
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<std::uint64_t> overruns{0};
@@ -317,9 +320,14 @@ GatewayStats Gateway::stats() const {
 void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
   Impl& im = *impl_;
   std::jthread receiver([&im](std::stop_token s) { im.receive_loop(s); });
-  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / im.config.bridge.stream_rate_hz));
-  // Absolute deadlines t0 + k * period: a late tick does not shift the ones after it.
-  auto next = Steady::now();
+  const d2p::Bridge& first = im.channels.front()->bridge;  // every bridge shares period and phase
+  const auto period = first.stream_period();
+  // Absolute deadlines start + phase + k * period, on the bridges' slot grid: a late tick does not shift the
+  // ones after it. The twin_arrival trigger ticks `phase` after each slot's due time, when its fallback is due.
+  const auto origin = im.start.steady + first.tick_phase();
+  const auto elapsed = Steady::now() - origin;
+  auto next = origin + (elapsed.count() <= 0 ? 0 : elapsed / period + 1) * period;
+  std::this_thread::sleep_until(next);
   while (!stop.stop_requested()) {
     im.tick_all();
     im.ticks.fetch_add(1, std::memory_order_relaxed);

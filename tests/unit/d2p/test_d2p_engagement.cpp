@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "fake_aircraft.hpp"
@@ -23,27 +24,36 @@ constexpr auto kPeriod = std::chrono::nanoseconds(33'333'333);
 struct Rig {
   explicit Rig(d2p::BridgeConfig c = {}) : cfg(std::move(c)) {
     out.now = now;
+    slot = now;
     bridge.emplace(cfg, now);
     twin.position_ned_m = {0, 0, 0};
     twin.velocity_ned_mps = {0, 0, 0};
   }
 
-  // One stream period: twin state, aircraft telemetry, the bridge's tick, the aircraft's answers.
+  // One stream period as the gateway runs it: the twin state arrives when its slot is due, then aircraft
+  // telemetry, then the bridge's tick at its phase (twin_arrival ticks `grace` after the slot), then the
+  // aircraft's answers.
   void step() {
-    now = now + kPeriod;
-    out.now = now;
+    slot = slot + kPeriod;
+    while (slot.steady < now.steady) slot = slot + kPeriod;  // a test moved the clock on by hand
+    set_now(slot);
     if (twin_live) {
       twin.stamp_ns = now.wall_ns;
       ++twin.sequence;
-      bridge->on_twin_state(twin, now);
+      bridge->on_twin_state(twin, now, out);
     }
     if (aircraft_live) {
       ac.heartbeat();
       ac.local_position();
     }
     if (link_up) ac.deliver(*bridge, out);
+    set_now(slot + bridge->tick_phase());
     bridge->tick(now, out);
     exchange();
+  }
+  void set_now(const d2p::Instant& t) {
+    now = t;
+    out.now = t;
   }
   void exchange() {
     for (int i = 0; i < 3; ++i) {
@@ -80,6 +90,7 @@ struct Rig {
 
   d2p::BridgeConfig cfg;
   d2p::Instant now{d2p::SteadyClock::time_point(std::chrono::seconds(1000)), 1'700'000'000'000'000'000};
+  d2p::Instant slot;  // the due time of the current stream slot
   std::optional<d2p::Bridge> bridge;
   RecordingOutput out;
   FakeAircraft ac;
@@ -105,10 +116,20 @@ std::size_t setpoints_before(const FakeAircraft& ac, long index) {
   return n;
 }
 
+// Every engagement test runs with both setpoint triggers: the safety rules must not depend on the trigger.
+class D2pEngagement : public ::testing::TestWithParam<d2p::SetpointTrigger> {
+ protected:
+  [[nodiscard]] d2p::BridgeConfig config() const {
+    d2p::BridgeConfig c;
+    c.setpoint_trigger = GetParam();
+    return c;
+  }
+};
+
 }  // namespace
 
-TEST(D2pEngagement, FollowsPx4OrderStreamOffboardArm) {
-  Rig rig;
+TEST_P(D2pEngagement, FollowsPx4OrderStreamOffboardArm) {
+  Rig rig(config());
   rig.healthy();
   rig.run(200ms);
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::disengaged);
@@ -160,8 +181,8 @@ TEST(D2pEngagement, FollowsPx4OrderStreamOffboardArm) {
       << "each datagram is reported as sent";
 }
 
-TEST(D2pEngagement, UnansweredModeCommandsAreRetriedWithTheConfirmationCounter) {
-  Rig rig;
+TEST_P(D2pEngagement, UnansweredModeCommandsAreRetriedWithTheConfirmationCounter) {
+  Rig rig(config());
   rig.ac.drop_mode_commands = 2;
   rig.healthy();
   rig.run(100ms);
@@ -180,8 +201,8 @@ TEST(D2pEngagement, UnansweredModeCommandsAreRetriedWithTheConfirmationCounter) 
   EXPECT_NEAR(std::chrono::duration<double>(at[1] - at[0]).count(), 0.5, kPeriod.count() * 1e-9);
 }
 
-TEST(D2pEngagement, ARejectedOffboardSwitchStopsTheEngagement) {
-  Rig rig;
+TEST_P(D2pEngagement, ARejectedOffboardSwitchStopsTheEngagement) {
+  Rig rig(config());
   rig.ac.mode_result = mav::MavResult::temporarily_rejected;
   rig.healthy();
   rig.run(100ms);
@@ -194,8 +215,8 @@ TEST(D2pEngagement, ARejectedOffboardSwitchStopsTheEngagement) {
   EXPECT_EQ(rig.ac.received<mav::SetPositionTargetLocalNed>().size(), n) << "the stream stops";
 }
 
-TEST(D2pEngagement, OffboardAcceptedButNeverShownFails) {
-  Rig rig;
+TEST_P(D2pEngagement, OffboardAcceptedButNeverShownFails) {
+  Rig rig(config());
   rig.ac.apply_mode = false;
   rig.healthy();
   rig.run(100ms);
@@ -205,8 +226,8 @@ TEST(D2pEngagement, OffboardAcceptedButNeverShownFails) {
   EXPECT_TRUE(rig.out.has_event("engage.failed"));
 }
 
-TEST(D2pEngagement, StaleTwinStopsTheStreamAndCommandsHold) {
-  Rig rig;
+TEST_P(D2pEngagement, StaleTwinStopsTheStreamAndCommandsHold) {
+  Rig rig(config());
   rig.healthy();
   rig.run(100ms);
   rig.engage();
@@ -240,8 +261,8 @@ TEST(D2pEngagement, StaleTwinStopsTheStreamAndCommandsHold) {
   EXPECT_EQ(rig.out.reanchors.size(), 2u) << "re-anchored again at the new engagement";
 }
 
-TEST(D2pEngagement, LostLinkStopsTheStreamAndOnlyAnEngageResumesAfterItIsBack) {
-  Rig rig;
+TEST_P(D2pEngagement, LostLinkStopsTheStreamAndOnlyAnEngageResumesAfterItIsBack) {
+  Rig rig(config());
   ASSERT_TRUE(rig.engage_fully());
   const std::size_t sent_before = rig.out.setpoints.size();
   const auto lost_at = rig.now.steady;
@@ -272,8 +293,8 @@ TEST(D2pEngagement, LostLinkStopsTheStreamAndOnlyAnEngageResumesAfterItIsBack) {
   EXPECT_EQ(rig.out.reanchors.size(), 2u) << "re-anchored to where the aircraft held";
 }
 
-TEST(D2pEngagement, ATwinThatTouchesDownHandsTheAircraftToLand) {
-  Rig rig;
+TEST_P(D2pEngagement, ATwinThatTouchesDownHandsTheAircraftToLand) {
+  Rig rig(config());
   rig.twin.on_ground = true;  // engaged on the ground, before the take-off
   ASSERT_TRUE(rig.engage_fully());
   rig.run(1s);
@@ -289,7 +310,7 @@ TEST(D2pEngagement, ATwinThatTouchesDownHandsTheAircraftToLand) {
       << "the stream stops at the hand-off";
   EXPECT_TRUE(rig.out.has_event("engagement.disengaging"));
 
-  d2p::BridgeConfig off;
+  d2p::BridgeConfig off = config();
   off.land_with_twin = false;
   Rig keep(off);
   ASSERT_TRUE(keep.engage_fully());
@@ -300,8 +321,8 @@ TEST(D2pEngagement, ATwinThatTouchesDownHandsTheAircraftToLand) {
   EXPECT_EQ(keep.bridge->engagement(), EngagementState::engaged) << "land_with_twin: false keeps following";
 }
 
-TEST(D2pEngagement, StaleTwinIsRefusedEvenBetweenTicksWithAFakeClockJump) {
-  Rig rig;
+TEST_P(D2pEngagement, StaleTwinIsRefusedEvenBetweenTicksWithAFakeClockJump) {
+  Rig rig(config());
   rig.healthy();
   rig.run(100ms);
   rig.engage();
@@ -315,8 +336,8 @@ TEST(D2pEngagement, StaleTwinIsRefusedEvenBetweenTicksWithAFakeClockJump) {
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::holding);
 }
 
-TEST(D2pEngagement, UnhealthyTwinCommandsHoldAtOnce) {
-  Rig rig;
+TEST_P(D2pEngagement, UnhealthyTwinCommandsHoldAtOnce) {
+  Rig rig(config());
   rig.healthy();
   rig.run(100ms);
   rig.engage();
@@ -334,8 +355,8 @@ TEST(D2pEngagement, UnhealthyTwinCommandsHoldAtOnce) {
   EXPECT_EQ(rig.out.setpoints.size(), n);
 }
 
-TEST(D2pEngagement, EngageIsRefusedWhileTheTwinIsUnhealthyOrTheAircraftSilent) {
-  Rig rig;
+TEST_P(D2pEngagement, EngageIsRefusedWhileTheTwinIsUnhealthyOrTheAircraftSilent) {
+  Rig rig(config());
   rig.run(100ms);
   rig.engage();
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::disengaged);
@@ -349,8 +370,8 @@ TEST(D2pEngagement, EngageIsRefusedWhileTheTwinIsUnhealthyOrTheAircraftSilent) {
   EXPECT_EQ(silent.bridge->engagement(), EngagementState::disengaged);
 }
 
-TEST(D2pEngagement, NonFiniteTwinIsASafetyStop) {
-  Rig rig;
+TEST_P(D2pEngagement, NonFiniteTwinIsASafetyStop) {
+  Rig rig(config());
   rig.healthy();
   rig.run(100ms);
   rig.engage();
@@ -362,8 +383,8 @@ TEST(D2pEngagement, NonFiniteTwinIsASafetyStop) {
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::holding);
 }
 
-TEST(D2pEngagement, AutoEngageOnceAndDisengageToLand) {
-  d2p::BridgeConfig cfg;
+TEST_P(D2pEngagement, AutoEngageOnceAndDisengageToLand) {
+  d2p::BridgeConfig cfg = config();
   cfg.auto_engage = true;
   cfg.type_mask = d2p::masks::velocity_yaw;
   Rig rig(cfg);
@@ -379,8 +400,8 @@ TEST(D2pEngagement, AutoEngageOnceAndDisengageToLand) {
   EXPECT_EQ(rig.bridge->engagement(), EngagementState::disengaged) << "auto-engage happens only once";
 }
 
-TEST(D2pEngagement, GcsHeartbeatAndTimesyncAtOneHertz) {
-  Rig rig;
+TEST_P(D2pEngagement, GcsHeartbeatAndTimesyncAtOneHertz) {
+  Rig rig(config());
   rig.run(3s);
   const auto hbs = rig.ac.received<mav::Heartbeat>();
   ASSERT_GE(hbs.size(), 3u);
@@ -396,8 +417,8 @@ TEST(D2pEngagement, GcsHeartbeatAndTimesyncAtOneHertz) {
   EXPECT_EQ(r.telemetry_loss_ratio, 0.0);
 }
 
-TEST(D2pEngagement, ReportCountsRateAndSync) {
-  Rig rig;
+TEST_P(D2pEngagement, ReportCountsRateAndSync) {
+  Rig rig(config());
   rig.healthy();
   rig.run(100ms);
   rig.engage();
@@ -493,4 +514,16 @@ TEST(D2pBridge, RejectsBadConfiguration) {
   c = {};
   c.stale_threshold = 0ms;
   EXPECT_THROW(d2p::Bridge(c, t), d2p::D2pError);
+  c = {};
+  c.twin_arrival_grace = 0.5;  // the fallback would fall into the next slot's window
+  EXPECT_THROW(d2p::Bridge(c, t), d2p::D2pError);
+  c.twin_arrival_grace = std::nan("");
+  EXPECT_THROW(d2p::Bridge(c, t), d2p::D2pError);
+  c = {};
+  c.setpoint_trigger = static_cast<d2p::SetpointTrigger>(7);
+  EXPECT_THROW(d2p::Bridge(c, t), d2p::D2pError);
 }
+
+INSTANTIATE_TEST_SUITE_P(Triggers, D2pEngagement,
+                         ::testing::Values(d2p::SetpointTrigger::timer, d2p::SetpointTrigger::twin_arrival),
+                         [](const ::testing::TestParamInfo<d2p::SetpointTrigger>& i) { return d2p::to_string(i.param); });

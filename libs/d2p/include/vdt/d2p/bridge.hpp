@@ -2,8 +2,20 @@
 
 // One twin coupled to one aircraft: the D2P bridge's logic without DDS and without sockets. The owner feeds
 // it twin states, the twin's health, engagement requests and the datagrams from the aircraft, calls tick()
-// at the stream rate, and carries out what it asks through a BridgeOutput (datagrams to send, records to
-// publish). Time is always passed in, so tests drive it with a fake clock and a scripted aircraft.
+// at the stream rate (at start + k * period + tick_phase()), and carries out what it asks through a
+// BridgeOutput (datagrams to send, records to publish). Time is always passed in, so tests drive it with a
+// fake clock and a scripted aircraft.
+//
+// When a setpoint goes out (SetpointTrigger):
+//  - timer: every tick sends one, made from the newest twin state. A 30 Hz timer sampling a 100 Hz twin
+//    sends a state up to one twin period (10 ms) old.
+//  - twin_arrival: the stream keeps the timer's slots (due at start + k * period), but a slot's setpoint is
+//    sent by the twin sample that falls due: the first one to arrive inside the slot's window
+//    [due - period / 2, due + grace), at once, from within on_twin_state(). Only if none has arrived by
+//    due + grace does the tick send one from the newest state (the timer fallback), so a late or missing
+//    twin sample never stops the stream. Each slot gives exactly one attempt, so the mean rate is the stream
+//    rate; a slot whose window has passed while the bridge could not act (a stalled process) is skipped, never
+//    made up in a burst. The stale-twin, health and link checks are the same for both triggers.
 //
 // Engagement follows PX4's order: setpoints stream for at least `pre_stream` at the stream rate, then
 // DO_SET_MODE Offboard (done when the ACK is ACCEPTED and the HEARTBEAT shows OFFBOARD), then
@@ -34,6 +46,10 @@ namespace vdt::d2p {
 enum class DisengageAction : std::uint8_t { hold, land };
 enum class EngagementRequest : std::uint8_t { engage, disengage_hold, disengage_land };
 enum class EventSeverity : std::uint8_t { info, warning, error, critical };
+enum class SetpointTrigger : std::uint8_t { timer, twin_arrival };
+
+// "timer" / "twin_arrival", the configuration's spelling.
+std::string to_string(SetpointTrigger t);
 
 struct BridgeConfig {
   std::string vehicle_id = "kp2-1";
@@ -42,6 +58,11 @@ struct BridgeConfig {
   std::uint8_t aircraft_system = 1;
   std::uint8_t aircraft_component = 1;
   double stream_rate_hz = 30.0;
+  SetpointTrigger setpoint_trigger = SetpointTrigger::twin_arrival;
+  // twin_arrival: how long after a slot's due time the timer fallback sends, as a fraction of the stream
+  // period (0.3: 10 ms at 30 Hz, one period of a 100 Hz twin). Below one half, so that a fallback and the next
+  // slot's window never overlap.
+  double twin_arrival_grace = 0.3;
   std::uint16_t type_mask = masks::position_velocity_yaw;
   FirmwareLimits limits;
   std::chrono::nanoseconds stale_threshold = std::chrono::milliseconds(300);
@@ -85,6 +106,8 @@ struct LinkReport {
   double telemetry_loss_ratio = 0.0;
   double round_trip_time_s = -1.0;  // -1 until a TIMESYNC answer came back
   double twin_state_age_s = 0.0;    // of the newest twin state when the last setpoint was made
+  std::uint64_t setpoints_by_fallback = 0;  // twin_arrival: sent by the timer because no twin sample came
+  std::uint64_t slots_skipped = 0;          // twin_arrival: slots whose window passed unserved (a stall)
   double sync_position_error_m = 0.0;
   double sync_velocity_error_mps = 0.0;
   std::uint64_t mavlink_errors = 0;
@@ -97,13 +120,20 @@ class Bridge {
   explicit Bridge(BridgeConfig config, const Instant& start, std::optional<mavlink::Signer> signer = std::nullopt,
                   std::optional<mavlink::SignatureVerifier> verifier = std::nullopt);
 
-  void on_twin_state(const TwinSample& twin, const Instant& now);
+  // A twin state from the bus. With SetpointTrigger::twin_arrival, the sample that falls due is sent to the
+  // aircraft from within this call.
+  void on_twin_state(const TwinSample& twin, const Instant& now, BridgeOutput& out);
   // The twin's health changed; an unhealthy twin stops the flow at once (not at the next tick).
   void on_twin_health(bool healthy, const std::string& detail, const Instant& now, BridgeOutput& out);
   void on_request(EngagementRequest request, const Instant& now, BridgeOutput& out);
   void on_datagram(std::span<const std::uint8_t> datagram, const Instant& now, BridgeOutput& out);
-  // At the stream rate: safety check, one setpoint, engagement progress, command retries, heartbeat, TIMESYNC.
+  // At the stream rate: safety check, one setpoint (timer trigger; with twin_arrival only the fallback of a
+  // slot no twin sample has served), engagement progress, command retries, heartbeat, TIMESYNC.
   void tick(const Instant& now, BridgeOutput& out);
+  // Where in the period the owner should tick: 0 for the timer trigger, the grace after each slot's due
+  // time for twin_arrival (so that the tick finds the fallback due).
+  [[nodiscard]] std::chrono::nanoseconds tick_phase() const noexcept;
+  [[nodiscard]] std::chrono::nanoseconds stream_period() const noexcept { return period_; }
 
   [[nodiscard]] LinkReport report(const Instant& now);
   [[nodiscard]] EngagementState engagement() const noexcept { return state_; }
@@ -124,7 +154,10 @@ class Bridge {
   void command_mode(const mavlink::Px4Mode& mode, const Instant& now, BridgeOutput& out);
   void command_arm(const Instant& now, BridgeOutput& out);
   void flush_commands(const Instant& now, BridgeOutput& out);
-  void stream_setpoint(const Instant& now, BridgeOutput& out);
+  bool stream_setpoint(const Instant& now, BridgeOutput& out);  // true when a setpoint went out
+  void align_slot(const Instant& now);
+  // twin_arrival: one attempt for the current slot (sent, withheld or a safety stop), then the next slot.
+  void serve_slot(const Instant& now, BridgeOutput& out);
   void watch_link(const Instant& now, BridgeOutput& out);
   void advance(const Instant& now, BridgeOutput& out);
   void handle_outcome(const CommandOutcome& o, const Instant& now, BridgeOutput& out);
@@ -165,6 +198,11 @@ class Bridge {
   std::uint64_t setpoints_sent_ = 0;
   std::uint64_t setpoints_withheld_ = 0;
   double last_twin_age_s_ = 0.0;
+  std::chrono::nanoseconds period_;
+  std::chrono::nanoseconds grace_;
+  SteadyClock::time_point slot_due_{};  // twin_arrival: the due time of the next slot not yet served
+  std::uint64_t setpoints_by_fallback_ = 0;
+  std::uint64_t slots_skipped_ = 0;
   SteadyClock::time_point next_heartbeat_{};
   SteadyClock::time_point next_timesync_{};
 };

@@ -2,14 +2,13 @@
 // east, down velocity and heading over time, twin against physical, per vehicle), and a summary of every
 // topic (count, rate, time span) with the recorder's own run information and loss counts, as Markdown and
 // JSON.
-#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <numbers>
 #include <set>
 
 #include "commands.hpp"
+#include "heading_series.hpp"
 #include "vdt/mcap/reader.hpp"
 #include "vdt/msg/json.hpp"
 #include "vdt/plot/plot.hpp"
@@ -29,15 +28,6 @@ struct ReportOptions {
 constexpr std::string_view kTwin = "vdt/twin/vehicle_state";
 constexpr std::string_view kPhysical = "vdt/physical/vehicle_state";
 
-// Heading (yaw of the body-to-NED quaternion, ZYX Euler) in degrees within [0, 360): degrees at the edge.
-double heading_deg(const msg::Quaternion& q) {
-  const double yaw =
-      std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-  double deg = yaw * 180.0 / std::numbers::pi;
-  if (deg < 0) deg += 360.0;
-  return deg;
-}
-
 struct Track {
   std::vector<double> t, vn, ve, vd, heading;
 };
@@ -47,32 +37,6 @@ struct TopicSummary {
   uint64_t count = 0;
   uint64_t first = 0, last = 0;
 };
-
-// Breaks the heading line where it wraps through north, instead of drawing a vertical stroke across the
-// chart.
-std::vector<double> unwrap_breaks(const std::vector<double>& t, const std::vector<double>& h,
-                                  std::vector<double>& tx) {
-  std::vector<double> out;
-  tx.clear();
-  for (size_t i = 0; i < h.size(); ++i) {
-    if (i > 0 && std::abs(h[i] - h[i - 1]) > 180.0) {
-      out.push_back(std::nan(""));
-      tx.push_back(t[i]);
-    }
-    out.push_back(h[i]);
-    tx.push_back(t[i]);
-  }
-  return out;
-}
-
-// True when more headings of all tracks lie within 90 degrees of north than of south.
-template <class Tracks>
-bool mostly_north(const Tracks& tracks) {
-  size_t north = 0, south = 0;
-  for (const auto& [key, tr] : tracks)
-    for (double d : tr.heading) (d > 90.0 && d < 270.0 ? south : north)++;
-  return north > south;
-}
 
 std::string fixed(double v, int decimals) {
   std::ostringstream s;
@@ -138,20 +102,19 @@ int report(const ReportOptions& o) {
       co.x.label = "time since start of recording [s]";
       co.y.label = q.unit;
       co.x.min = 0;
-      // A flight that heads mostly north would cross the 0/360 seam with every wobble; PX4's flight review
-      // plots yaw in [-180, 180) for that reason. The seam goes where the headings are not.
-      const bool signed_heading = q.field == &Track::heading && mostly_north(tracks);
-      if (q.field == &Track::heading) {
-        co.y.min = signed_heading ? -180 : 0;
-        co.y.max = signed_heading ? 180 : 360;
-        co.y.label = signed_heading ? "heading [deg, -180..180]" : "heading [deg, 0..360]";
-      }
+      // Headings are unwrapped (a turn through north or south stays one line) and the axis follows the data,
+      // which may then run past 360 degrees on a flight that circles.
+      if (q.field == &Track::heading) co.y.label = "heading [deg, unwrapped]";
       plot::Chart chart(co);
       // Twin first in the legend, then physical, each in vehicle order.
       std::vector<std::pair<const std::pair<std::string, std::string>*, const Track*>> ordered;
       for (const auto* source : {"twin", "physical"})
         for (const auto& [k, t] : tracks)
           if (k.first == source) ordered.emplace_back(&k, &t);
+      // Every line starts on the turn of the first one's first heading, so twin and aircraft stay comparable.
+      const double heading_reference = ordered.empty() || ordered.front().second->heading.empty()
+                                           ? 0.0
+                                           : ordered.front().second->heading.front();
       for (const auto& [key_ptr, tr_ptr] : ordered) {
         const auto& key = *key_ptr;
         const auto& tr = *tr_ptr;
@@ -160,16 +123,8 @@ int report(const ReportOptions& o) {
         // Per vehicle a pair of colours: twin blue, physical orange for the first vehicle, and so on.
         const size_t v = static_cast<size_t>(std::distance(vehicles.begin(), vehicles.find(key.second)));
         s.color = plot::palette(2 * v + (key.first == "twin" ? 0 : 1));
-        if (q.field == &Track::heading) {
-          std::vector<double> h = tr.heading;
-          if (signed_heading)
-            for (auto& d : h) d = d >= 180.0 ? d - 360.0 : d;
-          s.y = unwrap_breaks(tr.t, h, s.x);
-        }
-        else {
-          s.x = tr.t;
-          s.y = tr.*(q.field);
-        }
+        s.x = tr.t;
+        s.y = q.field == &Track::heading ? unwrap_degrees(tr.heading, heading_reference) : tr.*(q.field);
         chart.add(std::move(s));
       }
       const auto path = std::filesystem::path(o.out_dir) / q.file;

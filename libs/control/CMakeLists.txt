@@ -3,6 +3,7 @@
 vdt_add_library(vdt_control
   SOURCES
     src/errors.cpp
+    src/param_table.cpp
     src/vehicle_state.cpp
     src/control_math.cpp
     src/position_control.cpp
@@ -20,5 +21,8 @@ vdt_add_library(vdt_control
     src/setpoint.cpp
     src/land_detector.cpp
     src/load_gains.cpp
+    src/parameter_reference.cpp
     src/flight_controller.cpp
   DEPS vdt::vehicle vdt::propulsion vdt::dynamics vdt::config Eigen3::Eigen)
+# The parameter reference from the tables: control-params-doc --output docs/CONTROL_PARAMETERS.md
+vdt_add_executable(control-params-doc SOURCES tools/control_params_doc.cpp DEPS vdt::control)

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
@@ -66,18 +66,31 @@ double feasible_fraction(const ActuatorVector& u, const ActuatorVector& d, const
 
 }  // namespace
 
-void AllocatorParams::validate() const {
-  require_in("allocation.aileron_max_deg", aileron_max_rad, 0.0, 0.5);
-  require_in("allocation.elevator_max_deg", elevator_max_rad, 0.0, 0.5);
-  require_in("allocation.rudder_max_deg", rudder_max_rad, 0.0, 0.5);
-  require_in("allocation.differential_tilt_max_deg", differential_tilt_max_rad, 0.0, 0.5);
-  require_in("allocation.cl_delta_a", cl_delta_a, -5.0, 5.0);
-  require_in("allocation.cm_delta_e", cm_delta_e, -10.0, 10.0);
-  require_in("allocation.cn_delta_r", cn_delta_r, -5.0, 5.0);
-  require_in("allocation.wing_area_m2", wing_area_m2, 1e-3, 100.0);
-  require_in("allocation.span_m", span_m, 1e-2, 100.0);
-  require_in("allocation.chord_m", chord_m, 1e-3, 10.0);
+const ParamSet<AllocatorParams>& AllocatorParams::table() {
+  using P = AllocatorParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "allocation",
+      "Control allocation: surface limits and the control derivatives of the effectiveness matrix.",
+      {
+          {"aileron_max_deg", &P::aileron_max_rad, units::kDeg, 0.0, 28.0, "aileron deflection used"},
+          {"elevator_max_deg", &P::elevator_max_rad, units::kDeg, 0.0, 28.0, "elevator deflection used"},
+          {"rudder_max_deg", &P::rudder_max_rad, units::kDeg, 0.0, 28.0,
+           "rudder deflection (what the ruddervators have left around the elevator)"},
+          {"differential_tilt_max_deg", &P::differential_tilt_max_rad, units::kDeg, 0.0, 28.0,
+           "largest left/right front-tilt difference used for yaw; 0 turns it off"},
+          {"cl_delta_a", &P::cl_delta_a, si("1/rad"), -5.0, 5.0, "roll moment derivative of the aileron (AeroDB)"},
+          {"cm_delta_e", &P::cm_delta_e, si("1/rad"), -10.0, 10.0,
+           "pitch moment derivative of the elevator (AeroDB)"},
+          {"cn_delta_r", &P::cn_delta_r, si("1/rad"), -5.0, 5.0, "yaw moment derivative of the rudder (AeroDB)"},
+          {"wing_area_m2", &P::wing_area_m2, si("m^2"), 1e-3, 100.0, "reference area"},
+          {"span_m", &P::span_m, si("m"), 1e-2, 100.0, "reference span"},
+          {"chord_m", &P::chord_m, si("m"), 1e-3, 10.0, "reference chord"},
+      }};
+  return set;
 }
+
+void AllocatorParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 ControlAllocator::ControlAllocator(const AllocatorParams& p, const propulsion::PropulsionParams& propulsion)
     : p_(p),

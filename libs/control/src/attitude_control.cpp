@@ -3,19 +3,29 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
-void AttitudeControlParams::validate() const {
-  require_in("multicopter.attitude.roll_p", roll_p, 0.0, 30.0);
-  require_in("multicopter.attitude.pitch_p", pitch_p, 0.0, 30.0);
-  require_in("multicopter.attitude.yaw_p", yaw_p, 0.0, 30.0);
-  require_in("multicopter.attitude.yaw_weight", yaw_weight, 0.0, 1.0);
-  require_in("multicopter.attitude.roll_rate_max_deg_s", roll_rate_max, 0.0, 20.0);
-  require_in("multicopter.attitude.pitch_rate_max_deg_s", pitch_rate_max, 0.0, 20.0);
-  require_in("multicopter.attitude.yaw_rate_max_deg_s", yaw_rate_max, 0.0, 20.0);
+const ParamSet<AttitudeControlParams>& AttitudeControlParams::table() {
+  using P = AttitudeControlParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "multicopter.attitude",
+      "Attitude loop: thrust axis first, yaw blended in with a weight, body rates limited.",
+      {
+          {"roll_p", &P::roll_p, si("1/s"), 0.0, 30.0, "MC_ROLL_P"},
+          {"pitch_p", &P::pitch_p, si("1/s"), 0.0, 30.0, "MC_PITCH_P"},
+          {"yaw_p", &P::yaw_p, si("1/s"), 0.0, 30.0, "MC_YAW_P"},
+          {"yaw_weight", &P::yaw_weight, si("-"), 0.0, 1.0, "MC_YAW_WEIGHT: share of yaw in the attitude error"},
+          {"roll_rate_max_deg_s", &P::roll_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_ROLLRATE_MAX"},
+          {"pitch_rate_max_deg_s", &P::pitch_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_PITCHRATE_MAX"},
+          {"yaw_rate_max_deg_s", &P::yaw_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_YAWRATE_MAX"},
+      }};
+  return set;
 }
+
+void AttitudeControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 AttitudeControl::AttitudeControl(const AttitudeControlParams& p) : p_(p) { p_.validate(); }
 

@@ -3,18 +3,28 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 #include "vdt/dynamics/quaternion.hpp"
 
 namespace vdt::control {
 
-void FwAttitudeParams::validate() const {
-  require_in("fixed_wing.attitude.roll_time_constant_s", roll_time_constant_s, 0.05, 5.0);
-  require_in("fixed_wing.attitude.pitch_time_constant_s", pitch_time_constant_s, 0.05, 5.0);
-  require_in("fixed_wing.attitude.roll_rate_max_deg_s", roll_rate_max, 0.0, 10.0);
-  require_in("fixed_wing.attitude.pitch_rate_max_deg_s", pitch_rate_max, 0.0, 10.0);
-  require_in("fixed_wing.attitude.yaw_rate_max_deg_s", yaw_rate_max, 0.0, 10.0);
+const ParamSet<FwAttitudeParams>& FwAttitudeParams::table() {
+  using P = FwAttitudeParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "fixed_wing.attitude",
+      "Fixed-wing attitude loop: first-order roll and pitch tracking, coordinated-turn yaw rate.",
+      {
+          {"roll_time_constant_s", &P::roll_time_constant_s, si("s"), 0.05, 5.0, "FW_R_TC"},
+          {"pitch_time_constant_s", &P::pitch_time_constant_s, si("s"), 0.05, 5.0, "FW_P_TC"},
+          {"roll_rate_max_deg_s", &P::roll_rate_max, units::kDegPerS, 0.0, 1000.0, "body roll-rate limit"},
+          {"pitch_rate_max_deg_s", &P::pitch_rate_max, units::kDegPerS, 0.0, 1000.0, "body pitch-rate limit"},
+          {"yaw_rate_max_deg_s", &P::yaw_rate_max, units::kDegPerS, 0.0, 1000.0, "body yaw-rate limit"},
+      }};
+  return set;
 }
+
+void FwAttitudeParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 FwAttitudeControl::FwAttitudeControl(const FwAttitudeParams& p) : p_(p) { p_.validate(); }
 

@@ -6,6 +6,7 @@
 
 #include "vdt/control/control_math.hpp"
 #include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
@@ -17,17 +18,29 @@ double finite_or(double v, double fallback) {
 }
 }  // namespace
 
-void FwNavigationParams::validate() const {
-  require_in("fixed_wing.navigation.loiter_radius_m", loiter_radius_m, 10.0, 5000.0);
-  const int d = static_cast<int>(loiter_direction);
-  if (d != 1 && d != -1) {
-    throw ControlParameterError("fixed_wing.navigation.loiter_direction", d,
-                                "must be clockwise or counter-clockwise");
-  }
-  require_in("fixed_wing.navigation.velocity_deadband_mps", velocity_deadband_mps, 0.0, 10.0);
-  require_in("fixed_wing.navigation.target_change_m", target_change_m, 0.01, 1000.0);
-  require_in("fixed_wing.navigation.course_lock_deg", course_lock_rad, 0.0, 1.0);
+const ParamSet<FwNavigationParams>& FwNavigationParams::table() {
+  using P = FwNavigationParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "fixed_wing.navigation",
+      "Fixed-wing mode guidance: loiter circles, velocity-mode course locking, position targets.",
+      {
+          {"loiter_radius_m", &P::loiter_radius_m, si("m"), 10.0, 5000.0,
+           "NAV_LOITER_RAD: 25 m/s on 150 m needs 23 deg of bank"},
+          {"velocity_deadband_mps", &P::velocity_deadband_mps, si("m/s"), 0.0, 10.0,
+           "a slower horizontal velocity command keeps the course at trim airspeed"},
+          {"target_change_m", &P::target_change_m, si("m"), 0.01, 1000.0,
+           "a position target moved further than this is a new line"},
+          {"course_lock_deg", &P::course_lock_rad, units::kDeg, 0.0, 45.0,
+           "velocity mode locks the line once the ground course is this close to the command"},
+      },
+      {choice("loiter_direction", &P::loiter_direction,
+              {{"clockwise", LoiterDirection::kClockwise}, {"counter-clockwise", LoiterDirection::kCounterClockwise}},
+              "loiter direction seen from above")}};
+  return set;
 }
+
+void FwNavigationParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 FwNavigator::FwNavigator(const FwNavigationParams& p, const TecsParams& tecs, const L1Params& l1)
     : p_(p), tecs_(tecs), l1_(l1) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
@@ -15,11 +15,20 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 }
 }  // namespace
 
-void L1Params::validate() const {
-  require_in("fixed_wing.l1.period_s", period_s, 1.0, 100.0);
-  require_in("fixed_wing.l1.damping", damping, 0.1, 2.0);
-  require_in("fixed_wing.l1.roll_max_deg", roll_max_rad, 0.0, 1.2);
+const ParamSet<L1Params>& L1Params::table() {
+  using P = L1Params;
+  using units::si;
+  static const ParamSet<P> set{"fixed_wing.l1",
+                               "L1 lateral guidance: roll setpoint toward a point one L1 distance ahead.",
+                               {
+                                   {"period_s", &P::period_s, si("s"), 1.0, 100.0, "FW_L1_PERIOD"},
+                                   {"damping", &P::damping, si("-"), 0.1, 2.0, "FW_L1_DAMPING"},
+                                   {"roll_max_deg", &P::roll_max_rad, units::kDeg, 0.0, 70.0, "FW_R_LIM: bank limit"},
+                               }};
+  return set;
 }
+
+void L1Params::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 L1Guidance::L1Guidance(const L1Params& p) : p_(p) { p_.validate(); }
 

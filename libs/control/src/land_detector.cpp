@@ -2,18 +2,30 @@
 
 #include <cmath>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
-void LandDetectorParams::validate() const {
-  require_in("modes.land_detector.vertical_speed_max_mps", vertical_speed_max_mps, 0.01, 5.0);
-  require_in("modes.land_detector.horizontal_speed_max_mps", horizontal_speed_max_mps, 0.01, 5.0);
-  require_in("modes.land_detector.thrust_fraction", thrust_fraction, 0.05, 1.0);
-  require_in("modes.land_detector.ground_contact_time_s", ground_contact_time_s, 0.0, 10.0);
-  require_in("modes.land_detector.landed_time_s", landed_time_s, 0.0, 10.0);
-  require_in("modes.land_detector.takeoff_height_m", takeoff_height_m, 0.01, 10.0);
+const ParamSet<LandDetectorParams>& LandDetectorParams::table() {
+  using P = LandDetectorParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "modes.land_detector",
+      "Land detector: ground contact when trying to descend without moving at low thrust; landed once that lasts.",
+      {
+          {"vertical_speed_max_mps", &P::vertical_speed_max_mps, si("m/s"), 0.01, 5.0, "LNDMC_Z_VEL_MAX"},
+          {"horizontal_speed_max_mps", &P::horizontal_speed_max_mps, si("m/s"), 0.01, 5.0, "LNDMC_XY_VEL_MAX"},
+          {"thrust_fraction", &P::thrust_fraction, si("-"), 0.05, 1.0,
+           "of the hover thrust: below it the weight is on the gear"},
+          {"ground_contact_time_s", &P::ground_contact_time_s, si("s"), 0.0, 10.0, "ground contact after this long"},
+          {"landed_time_s", &P::landed_time_s, si("s"), 0.0, 10.0, "landed this long after ground contact"},
+          {"takeoff_height_m", &P::takeoff_height_m, si("m"), 0.01, 10.0,
+           "above the touchdown point: airborne again"},
+      }};
+  return set;
 }
+
+void LandDetectorParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 LandDetector::LandDetector(const LandDetectorParams& p) : p_(p) { p_.validate(); }
 

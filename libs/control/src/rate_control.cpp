@@ -3,24 +3,46 @@
 #include <algorithm>
 
 #include "vdt/control/control_math.hpp"
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
-void RateControlParams::validate(const std::string& prefix) const {
-  const char* names[3] = {"roll", "pitch", "yaw"};
-  const AxisGains* axes[3] = {&roll, &pitch, &yaw};
-  for (int k = 0; k < 3; ++k) {
-    const std::string base = prefix + "." + names[k] + ".";
-    require_in(base + "p", axes[k]->p, 0.0, 50.0);
-    require_in(base + "i", axes[k]->i, 0.0, 50.0);
-    require_in(base + "d", axes[k]->d, 0.0, 5.0);
-    require_in(base + "ff", axes[k]->ff, 0.0, 50.0);
-    require_in(base + "integral_limit", axes[k]->integral_limit, 0.0, 1.0);
-    require_in(prefix + ".torque_scale_nm[" + std::to_string(k) + "]", torque_scale_nm[k], 1e-3, 1e3);
-  }
-  require_in(prefix + ".derivative_cutoff_hz", derivative_cutoff_hz, 0.0, 500.0);
+const ParamSet<AxisGains>& AxisGains::table() {
+  using P = AxisGains;
+  using units::si;
+  static const ParamSet<P> set{"",
+                               "",
+                               {
+                                   {"p", &P::p, si("1/(rad/s)"), 0.0, 50.0, "rate error to normalised torque"},
+                                   {"i", &P::i, si("1/rad"), 0.0, 50.0, "integral of the rate error"},
+                                   {"d", &P::d, si("1/(rad/s^2)"), 0.0, 5.0, "on the filtered angular acceleration"},
+                                   {"ff", &P::ff, si("1/(rad/s)"), 0.0, 50.0, "rate setpoint feed-forward"},
+                                   {"integral_limit", &P::integral_limit, si("-"), 0.0, 1.0,
+                                    "limit of |integral| (normalised torque)"},
+                               }};
+  return set;
 }
+
+const ParamSet<RateControlParams>& RateControlParams::table() {
+  using P = RateControlParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "",
+      "Body-rate PID; normalised torque 1 = torque_scale_nm on that axis.",
+      {
+          {"torque_scale_nm", &P::torque_scale_nm, si("N m"), 1e-3, 1e3,
+           "torque of normalised torque 1 (roll, pitch, yaw)"},
+          {"derivative_cutoff_hz", &P::derivative_cutoff_hz, si("Hz"), 0.0, 500.0,
+           "low-pass on the angular acceleration used by D"},
+      },
+      {},
+      {},
+      {section("roll", &P::roll, &AxisGains::table), section("pitch", &P::pitch, &AxisGains::table),
+       section("yaw", &P::yaw, &AxisGains::table)}};
+  return set;
+}
+
+void RateControlParams::validate(const std::string& prefix) const { check_params(table(), *this, prefix); }
 
 RateControl::RateControl(const RateControlParams& p, const std::string& prefix) : p_(p) { p_.validate(prefix); }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "vdt/control/control_math.hpp"
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
@@ -12,13 +12,27 @@ namespace {
 constexpr double kG = 9.80665;
 }
 
-void ThrustControlParams::validate() const {
-  require_in("multicopter.thrust.hover_thrust", hover_thrust, 0.05, 0.9);
-  require_in("multicopter.thrust.thrust_min", thrust_min, 0.0, hover_thrust);
-  require_in("multicopter.thrust.thrust_max", thrust_max, hover_thrust, 1.0);
-  require_in("multicopter.thrust.tilt_max_deg", tilt_max_rad, 0.0, 1.5);
-  require_in("multicopter.thrust.xy_thrust_margin", xy_thrust_margin, 0.0, 0.5);
+const ParamSet<ThrustControlParams>& ThrustControlParams::table() {
+  using P = ThrustControlParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "multicopter.thrust",
+      "Acceleration setpoint to a normalised thrust vector (1 = the static thrust of the four rotors) and an "
+      "attitude.",
+      {
+          {"hover_thrust", &P::hover_thrust, si("-"), 0.05, 0.9, "MPC_THR_HOVER: collective that holds the weight"},
+          {"thrust_min", &P::thrust_min, si("-"), 0.0, 1.0, "MPC_THR_MIN: lowest collective"},
+          {"thrust_max", &P::thrust_max, si("-"), 0.0, 1.0, "MPC_THR_MAX: highest collective"},
+          {"tilt_max_deg", &P::tilt_max_rad, units::kDeg, 0.0, 85.0, "MPC_TILTMAX_AIR: largest tilt of the thrust"},
+          {"xy_thrust_margin", &P::xy_thrust_margin, si("-"), 0.0, 0.5,
+           "MPC_THR_XY_MARG: horizontal thrust kept even at vertical saturation"},
+      },
+      {},
+      {{"thrust_min", Relation::kAtMost, "hover_thrust"}, {"thrust_max", Relation::kAtLeast, "hover_thrust"}}};
+  return set;
 }
+
+void ThrustControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 ThrustControl::ThrustControl(const ThrustControlParams& p) : p_(p) { p_.validate(); }
 

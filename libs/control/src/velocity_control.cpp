@@ -4,20 +4,31 @@
 #include <cmath>
 
 #include "vdt/control/control_math.hpp"
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
-void VelocityControlParams::validate() const {
-  require_in("multicopter.velocity.xy_p", xy_p, 0.0, 20.0);
-  require_in("multicopter.velocity.xy_i", xy_i, 0.0, 20.0);
-  require_in("multicopter.velocity.xy_d", xy_d, 0.0, 5.0);
-  require_in("multicopter.velocity.z_p", z_p, 0.0, 30.0);
-  require_in("multicopter.velocity.z_i", z_i, 0.0, 30.0);
-  require_in("multicopter.velocity.z_d", z_d, 0.0, 5.0);
-  require_in("multicopter.velocity.derivative_cutoff_hz", derivative_cutoff_hz, 0.0, 100.0);
-  require_in("multicopter.velocity.integral_max_mps2", integral_max_mps2, 0.0, 20.0);
+const ParamSet<VelocityControlParams>& VelocityControlParams::table() {
+  using P = VelocityControlParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "multicopter.velocity",
+      "Velocity loop: PID on the velocity error to an acceleration setpoint (D on the measured acceleration).",
+      {
+          {"xy_p", &P::xy_p, si("1/s"), 0.0, 20.0, "MPC_XY_VEL_P_ACC: horizontal P"},
+          {"xy_i", &P::xy_i, si("1/s^2"), 0.0, 20.0, "MPC_XY_VEL_I_ACC: horizontal I"},
+          {"xy_d", &P::xy_d, si("-"), 0.0, 5.0, "MPC_XY_VEL_D_ACC: horizontal D"},
+          {"z_p", &P::z_p, si("1/s"), 0.0, 30.0, "MPC_Z_VEL_P_ACC: vertical P"},
+          {"z_i", &P::z_i, si("1/s^2"), 0.0, 30.0, "MPC_Z_VEL_I_ACC: vertical I"},
+          {"z_d", &P::z_d, si("-"), 0.0, 5.0, "MPC_Z_VEL_D_ACC: vertical D"},
+          {"derivative_cutoff_hz", &P::derivative_cutoff_hz, si("Hz"), 0.0, 100.0,
+           "low-pass on the acceleration used by D"},
+          {"integral_max_mps2", &P::integral_max_mps2, si("m/s^2"), 0.0, 20.0, "limit of |integral| per axis"},
+      }};
+  return set;
 }
+
+void VelocityControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 VelocityControl::VelocityControl(const VelocityControlParams& p) : p_(p) { p_.validate(); }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vdt/control/errors.hpp"
+#include "vdt/control/param_table.hpp"
 
 namespace vdt::control {
 
@@ -39,27 +39,47 @@ int mavlink_vtol_state(VtolState s) noexcept {
   return 0;
 }
 
-void VtolParams::validate() const {
-  require_in("vtol.tilt_mc", tilt_mc, 0.0, 1.0);
-  require_in("vtol.tilt_trans", tilt_trans, tilt_mc, 1.0);
-  require_in("vtol.tilt_fw", tilt_fw, tilt_trans, 1.0);
-  require_in("vtol.f_trans_dur_s", f_trans_dur_s, 0.1, 60.0);
-  require_in("vtol.arsp_blend_mps", arsp_blend_mps, 0.0, 50.0);
-  require_in("vtol.arsp_trans_mps", arsp_trans_mps, arsp_blend_mps + 0.1, 60.0);
-  require_in("vtol.trans_min_tm_s", trans_min_tm_s, 0.0, 60.0);
-  require_in("vtol.f_tr_ol_tm_s", f_tr_ol_tm_s, 0.0, 60.0);
-  require_in("vtol.trans_timeout_s", trans_timeout_s, trans_min_tm_s, 120.0);
-  require_in("vtol.trans_p2_dur_s", trans_p2_dur_s, 0.0, 30.0);
-  require_in("vtol.bt_tilt_dur_s", bt_tilt_dur_s, 0.0, 30.0);
-  require_in("vtol.b_trans_dur_s", b_trans_dur_s, 0.1, 120.0);
-  require_in("vtol.b_trans_ramp_s", b_trans_ramp_s, 0.0, 30.0);
-  require_in("vtol.b_dec_mss", b_dec_mss, 0.1, 10.0);
-  require_in("vtol.b_dec_i", b_dec_i, 0.0, 10.0);
-  require_in("vtol.b_pitch_max_deg", b_pitch_max_rad, 0.0, 0.6);
-  require_in("vtol.b_exit_speed_mps", b_exit_speed_mps, 0.0, 30.0);
-  require_in("vtol.transition_pitch_deg", transition_pitch_rad, -0.3, 0.3);
-  require_in("vtol.tilt_tolerance", tilt_tolerance, 0.0, 0.5);
+const ParamSet<VtolParams>& VtolParams::table() {
+  using P = VtolParams;
+  using units::si;
+  static const ParamSet<P> set{
+      "vtol",
+      "Tilt-rotor transitions (PX4 VT_* parameters; tilts PX4-normalised, 0 = rotors up .. 1 = forward).",
+      {
+          {"tilt_mc", &P::tilt_mc, si("-"), 0.0, 1.0, "VT_TILT_MC: tilt in multicopter flight"},
+          {"tilt_trans", &P::tilt_trans, si("-"), 0.0, 1.0, "VT_TILT_TRANS: tilt of transition phase 1"},
+          {"tilt_fw", &P::tilt_fw, si("-"), 0.0, 1.0, "VT_TILT_FW: tilt in fixed-wing flight"},
+          {"f_trans_dur_s", &P::f_trans_dur_s, si("s"), 0.1, 60.0, "VT_F_TRANS_DUR: phase 1 tilt ramp"},
+          {"arsp_blend_mps", &P::arsp_blend_mps, si("m/s"), 0.0, 50.0,
+           "VT_ARSP_BLEND: airspeed where the wing starts taking over"},
+          {"arsp_trans_mps", &P::arsp_trans_mps, si("m/s"), 0.0, 60.0, "VT_ARSP_TRANS: airspeed of phase 2"},
+          {"trans_min_tm_s", &P::trans_min_tm_s, si("s"), 0.0, 60.0, "VT_TRANS_MIN_TM: shortest transition"},
+          {"f_tr_ol_tm_s", &P::f_tr_ol_tm_s, si("s"), 0.0, 60.0, "VT_F_TR_OL_TM: transition time without airspeed"},
+          {"trans_timeout_s", &P::trans_timeout_s, si("s"), 0.0, 120.0, "VT_TRANS_TIMEOUT: transition abandoned"},
+          {"trans_p2_dur_s", &P::trans_p2_dur_s, si("s"), 0.0, 30.0, "VT_TRANS_P2_DUR: phase 2 tilt ramp"},
+          {"bt_tilt_dur_s", &P::bt_tilt_dur_s, si("s"), 0.0, 30.0, "VT_BT_TILT_DUR: back-transition tilt ramp"},
+          {"b_trans_dur_s", &P::b_trans_dur_s, si("s"), 0.1, 120.0, "VT_B_TRANS_DUR: longest back transition"},
+          {"b_trans_ramp_s", &P::b_trans_ramp_s, si("s"), 0.0, 30.0,
+           "throttle to zero at the start of the back transition"},
+          {"b_dec_mss", &P::b_dec_mss, si("m/s^2"), 0.1, 10.0, "VT_B_DEC_MSS: braking deceleration"},
+          {"b_dec_i", &P::b_dec_i, si("rad/s per m/s^2"), 0.0, 10.0,
+           "VT_B_DEC_I: pitch-up integral of the deceleration error"},
+          {"b_pitch_max_deg", &P::b_pitch_max_rad, units::kDeg, 0.0, 34.0, "braking pitch-up limit"},
+          {"b_exit_speed_mps", &P::b_exit_speed_mps, si("m/s"), 0.0, 30.0,
+           "back transition ends below this ground speed with the tilt back"},
+          {"transition_pitch_deg", &P::transition_pitch_rad, units::kDeg, -15.0, 15.0,
+           "pitch during the forward transition (keeps the wing lifting)"},
+          {"tilt_tolerance", &P::tilt_tolerance, si("-"), 0.0, 0.5, "measured tilt counts as at its target"},
+      },
+      {},
+      {{"tilt_trans", Relation::kAtLeast, "tilt_mc"},
+       {"tilt_fw", Relation::kAtLeast, "tilt_trans"},
+       {"arsp_trans_mps", Relation::kAtLeast, "arsp_blend_mps", 0.1},
+       {"trans_timeout_s", Relation::kAtLeast, "trans_min_tm_s"}}};
+  return set;
 }
+
+void VtolParams::validate() const { check_params(table(), *this, std::string(table().path)); }
 
 VtolStateMachine::VtolStateMachine(const VtolParams& p) : p_(p), last_tilt_cmd_(p.tilt_mc) { p_.validate(); }
 

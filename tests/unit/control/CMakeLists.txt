@@ -5,3 +5,4 @@ vdt_add_test(test_control_gains SOURCES test_control_gains.cpp DEPS vdt::control
 vdt_add_test(test_control_stages SOURCES test_control_stages.cpp DEPS vdt::control)
 vdt_add_test(test_control_fw_modes SOURCES test_control_fw_modes.cpp DEPS vdt::control vdt::trim TIMEOUT 300)
 vdt_add_test(test_control_yaw SOURCES test_control_yaw.cpp DEPS vdt::control vdt::trim TIMEOUT 300)
+vdt_add_test(test_control_params SOURCES test_control_params.cpp DEPS vdt::control)

@@ -6,6 +6,7 @@
 #include <array>
 #include <limits>
 
+#include "vdt/control/param_table_fwd.hpp"
 #include "vdt/control/rate_control.hpp"
 #include "vdt/control/vehicle_state.hpp"
 #include "vdt/propulsion/motor.hpp"
@@ -29,6 +30,7 @@ struct AllocatorParams {
   double wing_area_m2 = 0.8544;  // seed paper reference area
   double span_m = 2.0;
   double chord_m = 0.2995;
+  static const ParamSet<AllocatorParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

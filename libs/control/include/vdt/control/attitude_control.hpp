@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct AttitudeControlParams {
@@ -12,6 +14,7 @@ struct AttitudeControlParams {
   double roll_rate_max = 3.839724354387525;         // 220 deg/s
   double pitch_rate_max = 3.839724354387525;
   double yaw_rate_max = 3.490658503988659;          // 200 deg/s
+  static const ParamSet<AttitudeControlParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct FwAttitudeParams {
@@ -12,6 +14,7 @@ struct FwAttitudeParams {
   double roll_rate_max = 1.0471975511965976;   // 60 deg/s
   double pitch_rate_max = 0.7853981633974483;  // 45 deg/s
   double yaw_rate_max = 0.7853981633974483;
+  static const ParamSet<FwAttitudeParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vdt/control/l1_guidance.hpp"
+#include "vdt/control/param_table_fwd.hpp"
 #include "vdt/control/tecs.hpp"
 #include "vdt/control/vehicle_state.hpp"
 
@@ -22,6 +23,7 @@ struct FwNavigationParams {
   // for good once the ground course is this close (PX4 FW position mode locks the line when the turn is
   // over).
   double course_lock_rad = 0.08726646259971647;  // 5 deg
+  static const ParamSet<FwNavigationParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

@@ -2,6 +2,7 @@
 // Every gain and limit of the KP-2 autopilot. The defaults are the tuned KP-2 values and
 // config/control/kp2_gains.yaml restates them (a test checks that the two agree).
 #include <filesystem>
+#include <string>
 
 #include "vdt/config/config.hpp"
 #include "vdt/control/allocator.hpp"
@@ -28,6 +29,7 @@ struct MulticopterGains {
                          {1.2, 2.5, 0.02, 0.0, 0.3},   // pitch: Iyy 2.07
                          {1.8, 1.0, 0.0, 0.0, 0.3},    // yaw: Izz 1.42, reaction torque only
                          Eigen::Vector3d(20.0, 20.0, 4.0), 30.0};
+  static const ParamSet<MulticopterGains>& table();
 };
 
 struct FixedWingGains {
@@ -37,6 +39,7 @@ struct FixedWingGains {
   FwNavigationParams navigation{};
   RateControlParams rate{{0.4, 0.5, 0.0, 0.1, 0.3}, {0.8, 0.8, 0.0, 0.2, 0.3}, {0.8, 0.3, 0.0, 0.0, 0.3},
                          Eigen::Vector3d(20.0, 20.0, 5.0), 30.0};
+  static const ParamSet<FixedWingGains>& table();
 };
 
 // A lift estimate that keeps the multicopter thrust from fighting the wing (used in every state).
@@ -45,6 +48,7 @@ struct WingLiftParams {
   double cl_alpha = 4.4;    // per rad
   double cl_max = 1.05;     // stall near 10 deg
   double min_airspeed_mps = 3.0;
+  static const ParamSet<WingLiftParams>& table();
   void validate() const;
 };
 
@@ -57,6 +61,7 @@ struct ModeParams {
   double yaw_rate_max = 0.7853981633974483;  // commanded yaw rate limit (45 deg/s)
   double hold_lock_speed_mps = 0.5;          // hold after a back transition: position locked once this slow
   LandDetectorParams land_detector{};
+  static const ParamSet<ModeParams>& table();
   void validate() const;
 };
 
@@ -67,12 +72,18 @@ struct ControlGains {
   AllocatorParams allocation{};
   WingLiftParams lift{};
   ModeParams modes{};
+  // The whole gains file as one table of tables: keys, units, bounds, rules (param_table.hpp).
+  static const ParamSet<ControlGains>& table();
   void validate() const;  // throws ControlParameterError
 };
 
 // Reads a gains document (every key optional, defaults above); config::ConfigError on malformed or
-// out-of-range values. load_control_gains_file also rejects keys it does not know.
+// out-of-range values, naming file, line, key and the bound in the key's unit. load_control_gains_file also
+// rejects keys it does not know.
 ControlGains load_control_gains(const config::Node& root);
 ControlGains load_control_gains_file(const std::filesystem::path& file);
+
+// The parameter reference generated from the tables (docs/CONTROL_PARAMETERS.md, control-params-doc).
+std::string control_parameters_markdown();
 
 }  // namespace vdt::control

@@ -4,12 +4,15 @@
 // distance from a circle plus its centripetal acceleration (loiter, navigate_loiter).
 #include <Eigen/Core>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct L1Params {
   double period_s = 15.0;  // FW_L1_PERIOD
   double damping = 0.75;   // FW_L1_DAMPING
   double roll_max_rad = 0.5235987755982988;  // 30 deg
+  static const ParamSet<L1Params>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

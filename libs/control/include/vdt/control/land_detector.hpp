@@ -2,6 +2,8 @@
 // Multicopter land detector (PX4 MulticopterLandDetector, reduced): ground contact when the vehicle is trying
 // to descend but does not move and the thrust is low; landed when that has lasted; airborne again once it
 // climbs away.
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct LandDetectorParams {
@@ -11,6 +13,7 @@ struct LandDetectorParams {
   double ground_contact_time_s = 0.3;
   double landed_time_s = 1.0;             // after ground contact
   double takeoff_height_m = 0.3;          // above the touchdown point: airborne
+  static const ParamSet<LandDetectorParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

@@ -2,6 +2,8 @@
 // Multicopter position loop (PX4 mc_pos_control): P on the position error to a velocity setpoint.
 #include <Eigen/Core>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct PositionControlParams {
@@ -15,6 +17,7 @@ struct PositionControlParams {
   double acc_hor_max = 3.0;
   double acc_up_max = 4.0;
   double acc_down_max = 3.0;
+  static const ParamSet<PositionControlParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;         // throws ControlParameterError
 };
 

@@ -6,17 +6,21 @@
 #include <array>
 #include <string>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct AxisGains {
   double p = 0.0, i = 0.0, d = 0.0, ff = 0.0;
   double integral_limit = 0.3;
+  static const ParamSet<AxisGains>& table();
 };
 
 struct RateControlParams {
   AxisGains roll{}, pitch{}, yaw{};
   Eigen::Vector3d torque_scale_nm = Eigen::Vector3d::Ones();
   double derivative_cutoff_hz = 30.0;
+  static const ParamSet<RateControlParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate(const std::string& prefix) const;
 };
 

@@ -3,6 +3,8 @@
 // the balance between potential and kinetic energy with pitch.
 #include <Eigen/Core>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct TecsParams {
@@ -21,6 +23,7 @@ struct TecsParams {
   double pitch_integral = 0.1;       // [1/s]
   double pitch_min_rad = -0.2617993877991494, pitch_max_rad = 0.2617993877991494;
   double mass_kg = 11.828;
+  static const ParamSet<TecsParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

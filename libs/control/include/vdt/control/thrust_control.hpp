@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 struct ThrustControlParams {
@@ -13,6 +15,7 @@ struct ThrustControlParams {
   double thrust_max = 0.90;    // MPC_THR_MAX
   double tilt_max_rad = 0.7853981633974483;  // MPC_TILTMAX_AIR 45 deg
   double xy_thrust_margin = 0.05;  // MPC_THR_XY_MARG: horizontal thrust kept even at vertical saturation
+  static const ParamSet<ThrustControlParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

@@ -4,6 +4,7 @@
 // integrator frozen while the thrust is saturated in the direction of the error.
 #include <Eigen/Core>
 
+#include "vdt/control/param_table_fwd.hpp"
 #include "vdt/control/thrust_control.hpp"
 
 namespace vdt::control {
@@ -13,6 +14,7 @@ struct VelocityControlParams {
   double z_p = 4.0, z_i = 2.0, z_d = 0.0;     // MPC_Z_VEL_P/I/D_ACC
   double derivative_cutoff_hz = 5.0;          // low-pass on the acceleration used by D
   double integral_max_mps2 = 4.0;             // |integral| per axis
+  static const ParamSet<VelocityControlParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

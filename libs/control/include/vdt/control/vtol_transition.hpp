@@ -4,6 +4,8 @@
 // (0 = rotors up .. 1 = forward) and converted to the paper's delta_t for the actuators.
 #include <string_view>
 
+#include "vdt/control/param_table_fwd.hpp"
+
 namespace vdt::control {
 
 enum class VtolState { kMultirotor, kTransitionToFw, kFixedWing, kTransitionToMc };
@@ -33,6 +35,7 @@ struct VtolParams {
   double b_exit_speed_mps = 6.0;  // MPC_XY_CRUISE role: ends below this ground speed, tilt back
   double transition_pitch_rad = 0.06981317007977318;  // 4 deg: keeps the wing lifting while it speeds up
   double tilt_tolerance = 0.03;    // measured tilt "at" its target (PX4 units, ~3 deg)
+  static const ParamSet<VtolParams>& table();  // keys, units, bounds (param_table.hpp)
   void validate() const;
 };
 

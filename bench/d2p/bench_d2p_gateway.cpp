@@ -1,18 +1,30 @@
-// d2p-gateway benchmark: the real process with N vehicles (default 1 and 100) against N scripted aircraft on
-// loopback UDP, the bench publishing each twin at 100 Hz on the bus. Measured per case, over a window once
-// every aircraft is engaged:
-//   - latency from a twin state's publication to the setpoint made from it arriving at the aircraft (p50/p99);
-//     the twin's sample number rides in vy (velocity + yaw mask) so each datagram names its twin state;
-//   - jitter of the 30 Hz stream at the aircraft: p99 of |inter-arrival - period|;
-//   - gateway CPU per vehicle (utime + stime of the process over the window, /proc/<pid>/stat; getrusage of
-//     the baseline thread).
-// Baseline in the same run: an in-process 30 Hz sleep_until loop that samples the newest twin publication
-// directly (no DDS, no gateway) and sends one datagram per vehicle straight to a UDP receiver. Ratios are
-// gateway / baseline.
+// d2p-gateway benchmark: how fresh is the twin state a setpoint carries when it reaches the aircraft, for both
+// setpoint triggers (setpoint_trigger: timer | twin_arrival), beside the bus alone, measured in the same run.
 //
-//   build/bench/bench_d2p_gateway [--vehicles 1,100] [--seconds 10] [--twin-rate 100]
+// The bench publishes each of N twins (vehicle ids v0..vN-1) at 100 Hz on vdt/twin/vehicle_state, stamping
+// each sample with the wall clock just before the write; its sample number modulo 1000 rides in vy (velocity
+// + yaw mask), so each SET_POSITION_TARGET_LOCAL_NED names the twin sample it was made from. N scripted
+// aircraft on loopback UDP (ACCEPTED to everything, HEARTBEAT 2 Hz, LOCAL_POSITION_NED 10 Hz) receive the
+// setpoints; latency = receive time at the aircraft - the twin sample's stamp.
+//
+// Per fleet size, three designs in turn (each with a fresh process and fresh aircraft sockets, measured over
+// a window once every aircraft is engaged; --rounds R repeats the sequence and pools the samples so that a
+// change of machine load falls on all three):
+//   - bus:           the named baseline, the bus latency alone. A child process (this program with
+//                    --bus-probe DIR) with the gateway's reader of the twin topic (same participant profile and
+//                    QoS) notes the arrival of every twin sample in its listener: wall clock - stamp, the same
+//                    clock as the aircraft's. No gateway logic and no UDP hop, so the floor for any design.
+//   - timer:         the real d2p-gateway, setpoint_trigger: timer (a 30 Hz tick samples the newest state).
+//   - twin_arrival:  the real d2p-gateway, setpoint_trigger: twin_arrival (the sample that falls due is sent).
+// Printed: p50/p99/max twin stamp -> datagram [ms] and their ratio to the bus's, the setpoint rate per
+// vehicle (mean, slowest vehicle), the longest gap between two setpoints of a vehicle (PX4 needs < 0.5 s),
+// the CPU per vehicle of the child (utime + stime from /proc/<pid>/stat).
+//
+//   build/bench/bench_d2p_gateway [--vehicles 1,100] [--seconds 10] [--twin-rate 100] [--rounds 1]
+//                                 [--designs bus,timer,twin_arrival]   (bus, the baseline, is always one)
+//                                 [--breakdown]   (also subscribes to vdt/d2p/control_setpoint: twin stamp ->
+//                                                  the gateway making the setpoint, from its stamp_ns)
 #include <poll.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,13 +32,17 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "vdt/app/stop_signal.hpp"
+#include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
@@ -42,8 +58,7 @@ using Steady = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kCodes = 1000;  // twin sample numbers modulo this ride in vy as code * 1 mm/s
-constexpr auto kPeriod = std::chrono::nanoseconds(33'333'333);
+constexpr std::uint32_t kCodes = 1000;  // twin sample numbers modulo this ride in vy as code * 1 mm/s
 
 std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -60,6 +75,7 @@ double process_cpu_s(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string s((std::istreambuf_iterator<char>(in)), {});
   const auto close = s.rfind(')');
+  if (close == std::string::npos) return NAN;
   std::istringstream rest(s.substr(close + 2));
   std::string field;
   double ut = 0, st = 0;
@@ -70,29 +86,75 @@ double process_cpu_s(pid_t pid) {
   return (ut + st) / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-double thread_cpu_s() {
-  rusage u{};
-  ::getrusage(RUSAGE_THREAD, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+// The vehicle index of "v<i>", or -1.
+long vehicle_index(const char* id) {
+  if (id[0] != 'v') return -1;
+  char* end = nullptr;
+  const long i = std::strtol(id + 1, &end, 10);
+  return end != id + 1 && *end == '\0' ? i : -1;
 }
 
-struct Samples {
+// --bus-probe DIR: the bus alone. The gateway's reader of the twin topic; while DIR/record exists, each
+// sample's arrival (vehicle index, wall clock, wall clock - stamp) is kept; DIR/ready appears once samples
+// flow; at SIGTERM the arrivals go to DIR/bus-arrivals.txt.
+int run_bus_probe(const fs::path& dir, int domain) {
+  vdt::app::StopSignal stop;
+  bus::ParticipantOptions o;
+  o.name = "bench-bus-probe";
+  o.domain_id = domain;
+  bus::Participant p(o);
+  struct Arrival {
+    long vehicle;
+    std::int64_t at, latency;
+  };
   std::mutex m;
-  std::vector<double> latency_ms, jitter_ms, base_latency_ms, base_jitter_ms;
+  std::vector<Arrival> arrivals;
+  std::atomic<bool> recording{false};
+  std::atomic<std::uint64_t> received{0};
+  bus::Reader<msg::VehicleState> reader(p, bus::topics::twin_state, [&](const msg::VehicleState& s, const bus::SampleMeta& meta) {
+    const std::int64_t at = wall_ns();
+    if (!meta.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
+    const long i = vehicle_index(s.vehicle_id().c_str());
+    if (i < 0) return;
+    received.fetch_add(1, std::memory_order_relaxed);
+    if (!recording.load(std::memory_order_relaxed)) return;
+    std::lock_guard lock(m);
+    arrivals.push_back({i, at, at - s.stamp_ns()});
+  });
+  bool ready = false;
+  while (!stop.wait_for(10ms)) {
+    if (!ready && received.load() >= 50) {
+      std::ofstream(dir / "ready") << "ready\n";
+      ready = true;
+    }
+    recording = fs::exists(dir / "record");
+  }
+  std::lock_guard lock(m);
+  std::ofstream out(dir / "bus-arrivals.txt");
+  for (const auto& a : arrivals) out << a.vehicle << ' ' << a.at << ' ' << a.latency << '\n';
+  return out ? 0 : 1;
+}
+
+// What one design delivered during its window.
+struct Window {
+  std::mutex m;
   bool recording = false;
+  std::vector<double> latency_ms;
+  std::vector<std::vector<std::int64_t>> arrivals;  // per vehicle, wall ns
 };
 
-// N scripted aircraft (ACCEPTED to everything, HEARTBEAT 2 Hz, LOCAL_POSITION_NED 10 Hz) plus the baseline's
-// receiver, all served by one thread.
+// The twin samples' stamps, per vehicle and code, written by the twin publisher.
+using Published = std::vector<std::vector<std::atomic<std::int64_t>>>;
+
+// N scripted aircraft, all served by one thread.
 class Fleet {
  public:
-  Fleet(std::size_t n, const std::vector<std::vector<std::atomic<std::int64_t>>>& published, Samples& samples)
-      : published_(published), samples_(samples), baseline_rx_(mr::loopback(0)) {
+  Fleet(std::size_t n, const Published& published, Window& window)
+      : published_(published), window_(window) {
     for (std::size_t i = 0; i < n; ++i) aircraft_.push_back(std::make_unique<Aircraft>());
     thread_ = std::jthread([this](std::stop_token s) { loop(s); });
   }
   std::uint16_t port(std::size_t i) const { return aircraft_[i]->socket.local_address().port; }
-  mr::Ipv4Address baseline_address() const { return baseline_rx_.local_address(); }
   std::size_t armed() const {
     std::size_t n = 0;
     for (const auto& a : aircraft_) n += a->armed.load();
@@ -107,7 +169,6 @@ class Fleet {
     std::optional<mr::Ipv4Address> peer;
     std::atomic<bool> armed{false};
     std::uint32_t mode = mav::encode_px4_custom_mode(mav::px4_mode::posctl);
-    std::int64_t last_arrival = 0;
     template <class M>
     void send(const M& m) {
       const auto f = sender.encode(m);
@@ -115,10 +176,18 @@ class Fleet {
     }
   };
 
+  void record(std::size_t vehicle, std::uint32_t code, std::int64_t at) {
+    if (vehicle >= published_.size() || code >= kCodes) return;
+    const std::int64_t pub = published_[vehicle][code].load();
+    std::lock_guard lock(window_.m);
+    if (!window_.recording || pub <= 0) return;
+    window_.latency_ms.push_back(static_cast<double>(at - pub) * 1e-6);
+    window_.arrivals[vehicle].push_back(at);
+  }
+
   void loop(std::stop_token stop) {
     std::vector<pollfd> fds;
     for (const auto& a : aircraft_) fds.push_back({a->socket.fd(), POLLIN, 0});
-    fds.push_back({baseline_rx_.fd(), POLLIN, 0});
     std::vector<std::uint8_t> buf(65536);
     auto next_hb = Steady::now(), next_pos = Steady::now();
     while (!stop.stop_requested()) {
@@ -133,19 +202,6 @@ class Fleet {
           const std::int64_t at = wall_ns();
           if (!a.peer) a.peer = r.from;
           a.parser.feed_datagram(std::span<const std::uint8_t>(buf.data(), r.size), [&](const mav::Frame& f) { handle(i, a, f, at); });
-        }
-      }
-      if (fds.back().revents & POLLIN) {
-        for (;;) {
-          const auto r = baseline_rx_.receive(buf);
-          if (r.status != mr::IoStatus::done || r.size < 12) break;
-          const std::int64_t at = wall_ns();
-          std::uint32_t vehicle = 0, code = 0;
-          std::memcpy(&vehicle, buf.data(), 4);
-          std::memcpy(&code, buf.data() + 4, 4);
-          const std::int64_t pub = published_[vehicle][code].load();
-          std::lock_guard lock(samples_.m);
-          if (samples_.recording && pub > 0) samples_.base_latency_ms.push_back(static_cast<double>(at - pub) * 1e-6);
         }
       }
       const auto now = Steady::now();
@@ -169,15 +225,8 @@ class Fleet {
 
   void handle(std::size_t i, Aircraft& a, const mav::Frame& f, std::int64_t at) {
     if (auto sp = mav::decode<mav::SetPositionTargetLocalNed>(f)) {
-      const auto code = static_cast<int>(std::lround(sp->vy * 1000.0F));
-      if (code < 0 || code >= kCodes) return;
-      const std::int64_t pub = published_[i][static_cast<std::size_t>(code)].load();
-      std::lock_guard lock(samples_.m);
-      if (samples_.recording) {
-        if (pub > 0) samples_.latency_ms.push_back(static_cast<double>(at - pub) * 1e-6);
-        if (a.last_arrival > 0) samples_.jitter_ms.push_back(std::abs(static_cast<double>(at - a.last_arrival - kPeriod.count())) * 1e-6);
-      }
-      a.last_arrival = at;
+      const auto code = std::lround(sp->vy * 1000.0F);
+      if (code >= 0) record(i, static_cast<std::uint32_t>(code), at);
     } else if (auto c = mav::decode<mav::CommandLong>(f)) {
       mav::CommandAck ack;
       ack.command = c->command;
@@ -189,34 +238,116 @@ class Fleet {
     }
   }
 
-  const std::vector<std::vector<std::atomic<std::int64_t>>>& published_;
-  Samples& samples_;
+  const Published& published_;
+  Window& window_;
   std::vector<std::unique_ptr<Aircraft>> aircraft_;
-  mr::UdpSocket baseline_rx_;
   std::jthread thread_;
 };
 
-void run_case(std::size_t n, double seconds, double twin_rate, int domain) {
-  const fs::path dir = fs::temp_directory_path() / ("bench-d2p-" + std::to_string(::getpid()) + "-" + std::to_string(n));
-  fs::create_directories(dir);
-  std::vector<std::vector<std::atomic<std::int64_t>>> published(n);
-  for (auto& v : published) v = std::vector<std::atomic<std::int64_t>>(kCodes);
-  std::vector<std::atomic<std::uint32_t>> newest(n);
-  Samples samples;
-  Fleet fleet(n, published, samples);
-  {
+struct Result {
+  std::vector<double> latency_ms;
+  std::vector<double> made_ms;  // --breakdown: twin stamp -> ControlSetpoint.stamp_ns (the gateway makes it)
+  std::vector<double> rate_hz;  // per vehicle and round
+  double max_gap_ms = 0.0;
+  double cpu_s = 0.0;
+  double window_s = 0.0;
+  bool failed = false;
+};
+
+
+// One design over one window: a fresh child process and fresh aircraft sockets.
+void measure(const std::string& design, std::size_t n, double seconds, int domain, const Published& published,
+             const fs::path& dir, bus::Participant* breakdown, Result& result) {
+  Window window;
+  window.arrivals.resize(n);
+  Fleet fleet(n, published, window);
+  std::vector<double> made_ms;
+  std::optional<bus::Reader<msg::ControlSetpoint>> made;
+  if (breakdown != nullptr && design != "bus") {
+    made.emplace(*breakdown, bus::topics::control_setpoint, [&](const msg::ControlSetpoint& c, const bus::SampleMeta& m) {
+      if (!m.valid_data) return;
+      std::lock_guard lock(window.m);
+      if (window.recording) made_ms.push_back(static_cast<double>(c.stamp_ns() - c.twin_stamp_ns()) * 1e-6);
+    });
+  }
+  std::optional<vdt::testing::ChildProcess> child;
+  const std::map<std::string, std::string> env{{"VDT_DOMAIN_ID", std::to_string(domain)}};
+  const bool probe = design == "bus";
+  if (probe) {
+    fs::remove(dir / "ready");
+    fs::remove(dir / "record");
+    fs::remove(dir / "bus-arrivals.txt");
+    child.emplace(fs::read_symlink("/proc/self/exe"), std::vector<std::string>{"--bus-probe", dir.string()}, env);
+  } else {
     std::ofstream cfg(dir / "d2p.yaml");
     cfg << "d2p_gateway:\n  vehicles:\n";
     for (std::size_t i = 0; i < n; ++i)
       cfg << "    - vehicle_id: v" << i << "\n      aircraft: {address: 127.0.0.1, port: " << fleet.port(i) << "}\n";
-    cfg << "  auto_engage: true\n  type_mask: velocity_yaw\n  require_twin_health: false\n";
+    cfg << "  auto_engage: true\n  type_mask: velocity_yaw\n  require_twin_health: false\n  setpoint_trigger: " << design << "\n";
+    cfg.close();
+    child.emplace(vdt::testing::program_path("d2p-gateway"), std::vector<std::string>{"--config", (dir / "d2p.yaml").string()}, env);
   }
+  const auto deadline = Steady::now() + 60s;
+  auto ready = [&] { return probe ? fs::exists(dir / "ready") : fleet.armed() >= n; };
+  while (!ready() && Steady::now() < deadline) std::this_thread::sleep_for(50ms);
+  if (!ready()) {
+    std::cerr << design << ": not ready within 60 s (" << fleet.armed() << " of " << n << " engaged)\n"
+              << child->stderr_text();
+    result.failed = true;
+    return;
+  }
+  std::this_thread::sleep_for(500ms);
+  const double cpu0 = process_cpu_s(child->pid());
+  {
+    std::lock_guard lock(window.m);
+    window.recording = true;
+  }
+  if (probe) std::ofstream(dir / "record") << "record\n";
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  if (probe) fs::remove(dir / "record");
+  {
+    std::lock_guard lock(window.m);
+    window.recording = false;
+  }
+  result.cpu_s += process_cpu_s(child->pid()) - cpu0;
+  result.window_s += seconds;
+  child->signal(SIGTERM);
+  child->wait(10s);
+  made.reset();
+  std::lock_guard lock(window.m);
+  result.made_ms.insert(result.made_ms.end(), made_ms.begin(), made_ms.end());
+  if (probe) {
+    std::ifstream in(dir / "bus-arrivals.txt");
+    long vehicle = 0;
+    std::int64_t at = 0, latency = 0;
+    while (in >> vehicle >> at >> latency) {
+      if (vehicle < 0 || static_cast<std::size_t>(vehicle) >= n) continue;
+      window.latency_ms.push_back(static_cast<double>(latency) * 1e-6);
+      window.arrivals[static_cast<std::size_t>(vehicle)].push_back(at);
+    }
+  }
+  result.latency_ms.insert(result.latency_ms.end(), window.latency_ms.begin(), window.latency_ms.end());
+  for (auto& a : window.arrivals) {
+    result.rate_hz.push_back(static_cast<double>(a.size()) / seconds);
+    std::sort(a.begin(), a.end());
+    for (std::size_t k = 1; k < a.size(); ++k) result.max_gap_ms = std::max(result.max_gap_ms, static_cast<double>(a[k] - a[k - 1]) * 1e-6);
+  }
+}
+
+void run_case(const std::vector<std::string>& designs, std::size_t n, double seconds, double twin_rate, int rounds,
+              int domain, bool breakdown) {
+  const fs::path dir = fs::temp_directory_path() / ("bench-d2p-" + std::to_string(::getpid()) + "-" + std::to_string(n));
+  fs::create_directories(dir);
+  Published published(n);
+  for (auto& v : published) v = std::vector<std::atomic<std::int64_t>>(kCodes);
+
   bus::ParticipantOptions o;
   o.name = "bench-twin";
   o.domain_id = domain;
   bus::Participant participant(o);
   bus::Writer<msg::VehicleState> writer(participant, bus::topics::twin_state);
-
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < n; ++i) ids.push_back("v" + std::to_string(i));
   std::jthread twin([&](std::stop_token stop) {
     auto next = Steady::now();
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / twin_rate));
@@ -229,9 +360,9 @@ void run_case(std::size_t n, double seconds, double twin_rate, int domain) {
     while (!stop.stop_requested()) {
       next += period;
       std::this_thread::sleep_until(next);
-      const auto code = seq % kCodes;
+      const std::uint32_t code = seq % kCodes;
       for (std::size_t i = 0; i < n; ++i) {
-        s.vehicle_id("v" + std::to_string(i));
+        s.vehicle_id(ids[i]);
         s.sequence_number(seq);
         msg::Vector3 v;
         v.y(code * 1e-3);
@@ -240,102 +371,92 @@ void run_case(std::size_t n, double seconds, double twin_rate, int domain) {
         s.stamp_ns(stamp);
         published[i][code] = stamp;
         writer.write(s);
-        newest[i] = code;
       }
       ++seq;
     }
   });
 
-  // The baseline: the same 30 Hz sampling of the newest twin state, sent straight to UDP.
-  std::atomic<double> baseline_cpu{0.0};
-  std::atomic<bool> measure_cpu{false};
-  std::jthread baseline([&](std::stop_token stop) {
-    mr::UdpSocket tx(mr::loopback(0));
-    auto next = Steady::now();
-    auto last = next;
-    double cpu0 = 0.0;
-    bool measuring = false;
-    while (!stop.stop_requested()) {
-      next += kPeriod;
-      std::this_thread::sleep_until(next);
-      const auto woke = Steady::now();
-      {
-        std::lock_guard lock(samples.m);
-        if (samples.recording) samples.base_jitter_ms.push_back(std::abs(std::chrono::duration<double, std::milli>(woke - last - kPeriod).count()));
-      }
-      last = woke;
-      for (std::uint32_t i = 0; i < n; ++i) {
-        std::array<std::uint8_t, 65> datagram{};  // the size of a SET_POSITION_TARGET_LOCAL_NED frame
-        const std::uint32_t code = newest[i];
-        std::memcpy(datagram.data(), &i, 4);
-        std::memcpy(datagram.data() + 4, &code, 4);
-        (void)tx.send_to(datagram, fleet.baseline_address());
-      }
-      if (measure_cpu && !measuring) {
-        measuring = true;
-        cpu0 = thread_cpu_s();
-      } else if (!measure_cpu && measuring) {
-        measuring = false;
-        baseline_cpu = thread_cpu_s() - cpu0;
-      }
-    }
-  });
-
-  vdt::testing::ChildProcess gateway(vdt::testing::program_path("d2p-gateway"), {"--config", (dir / "d2p.yaml").string()},
-                                     {{"VDT_DOMAIN_ID", std::to_string(domain)}});
-  const auto deadline = Steady::now() + 60s;
-  while (fleet.armed() < n && Steady::now() < deadline) std::this_thread::sleep_for(50ms);
-  if (fleet.armed() < n) {
-    std::cerr << "only " << fleet.armed() << " of " << n << " aircraft engaged\n" << gateway.stderr_text();
-    return;
-  }
-  std::this_thread::sleep_for(500ms);
-  const double cpu0 = process_cpu_s(gateway.pid());
-  {
-    std::lock_guard lock(samples.m);
-    samples.recording = true;
-  }
-  measure_cpu = true;
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  const double gateway_cpu = process_cpu_s(gateway.pid()) - cpu0;
-  measure_cpu = false;
-  {
-    std::lock_guard lock(samples.m);
-    samples.recording = false;
-  }
-  std::this_thread::sleep_for(100ms);
-  gateway.signal(SIGTERM);
-  gateway.wait(10s);
-  baseline.request_stop();
-  baseline.join();
+  std::map<std::string, Result> results;
+  for (int r = 0; r < rounds; ++r)
+    for (const auto& d : designs) measure(d, n, seconds, domain, published, dir, breakdown ? &participant : nullptr, results[d]);
   twin.request_stop();
   twin.join();
-
-  std::lock_guard lock(samples.m);
-  const double l50 = percentile(samples.latency_ms, 0.5), l99 = percentile(samples.latency_ms, 0.99);
-  const double b50 = percentile(samples.base_latency_ms, 0.5), b99 = percentile(samples.base_latency_ms, 0.99);
-  const double j99 = percentile(samples.jitter_ms, 0.99), bj99 = percentile(samples.base_jitter_ms, 0.99);
-  const double rate = static_cast<double>(samples.latency_ms.size()) / seconds / static_cast<double>(n);
-  std::printf("\n%zu vehicle(s), twin at %.0f Hz, %.0f s window, %zu setpoints (%.2f Hz per vehicle)\n", n, twin_rate,
-              seconds, samples.latency_ms.size(), rate);
-  std::printf("%-44s %10s %10s %10s\n", "", "gateway", "baseline", "ratio");
-  std::printf("%-44s %10.2f %10.2f %10.2f\n", "twin publication -> aircraft, p50 [ms]", l50, b50, l50 / b50);
-  std::printf("%-44s %10.2f %10.2f %10.2f\n", "twin publication -> aircraft, p99 [ms]", l99, b99, l99 / b99);
-  std::printf("%-44s %10.3f %10.3f %10.2f\n", "30 Hz jitter, p99 |dt - period| [ms]", j99, bj99, j99 / bj99);
-  const double cpu_gw = gateway_cpu / seconds / static_cast<double>(n) * 100.0;
-  const double cpu_base = baseline_cpu.load() / seconds / static_cast<double>(n) * 100.0;
-  std::printf("%-44s %10.3f %10.3f %10.2f\n", "CPU per vehicle [% of one core]", cpu_gw, cpu_base, cpu_gw / cpu_base);
   fs::remove_all(dir);
+
+  std::printf("\n%zu vehicle(s), twin at %.0f Hz, %d round(s) of %.0f s per design\n", n, twin_rate, rounds, seconds);
+  std::printf("%-46s", "");
+  for (const auto& d : designs) std::printf(" %12s", d.c_str());
+  std::printf("\n");
+  auto row = [&](const char* name, const char* fmt, auto value) {
+    std::printf("%-46s", name);
+    for (const auto& d : designs) {
+      const Result& res = results[d];
+      if (res.failed || res.latency_ms.empty()) {
+        std::printf(" %12s", "failed");
+      } else {
+        std::printf(fmt, value(res));
+      }
+    }
+    std::printf("\n");
+  };
+  const Result& base = results["bus"];
+  row("twin stamp -> datagram p50 [ms]", " %12.3f", [](const Result& r) { return percentile(r.latency_ms, 0.50); });
+  row("twin stamp -> datagram p99 [ms]", " %12.3f", [](const Result& r) { return percentile(r.latency_ms, 0.99); });
+  row("twin stamp -> datagram max [ms]", " %12.3f", [](const Result& r) { return percentile(r.latency_ms, 1.0); });
+  row("p50 / bus p50", " %12.2f", [&](const Result& r) { return percentile(r.latency_ms, 0.5) / percentile(base.latency_ms, 0.5); });
+  row("p99 / bus p99", " %12.2f", [&](const Result& r) { return percentile(r.latency_ms, 0.99) / percentile(base.latency_ms, 0.99); });
+  if (breakdown) {
+    auto made_row = [&](const char* name, double p) {
+      std::printf("%-46s", name);
+      for (const auto& d : designs) {
+        const Result& res = results[d];
+        if (res.made_ms.empty()) {
+          std::printf(" %12s", "-");
+        } else {
+          std::printf(" %12.3f", percentile(res.made_ms, p));
+        }
+      }
+      std::printf("\n");
+    };
+    made_row("  of which twin stamp -> gateway sends, p50", 0.5);
+    made_row("  of which twin stamp -> gateway sends, p99", 0.99);
+  }
+  row("datagrams per vehicle, mean [Hz]", " %12.2f", [](const Result& r) {
+    double s = 0.0;
+    for (double x : r.rate_hz) s += x;
+    return s / static_cast<double>(r.rate_hz.size());
+  });
+  row("datagrams per vehicle, slowest vehicle [Hz]", " %12.2f",
+      [](const Result& r) { return *std::min_element(r.rate_hz.begin(), r.rate_hz.end()); });
+  row("longest gap of a vehicle [ms]", " %12.1f", [](const Result& r) { return r.max_gap_ms; });
+  row("CPU per vehicle [% of one core]", " %12.3f",
+      [&](const Result& r) { return r.cpu_s / r.window_s / static_cast<double>(n) * 100.0; });
+  std::printf("(bus: every twin sample at a bus reader, the floor; timer / twin_arrival: the d2p-gateway's 30 Hz\n"
+              " setpoints at the aircraft)\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* env = std::getenv("VDT_DOMAIN_ID");
+  const int domain = env ? std::atoi(env) : 91;
+  if (argc == 3 && std::strcmp(argv[1], "--bus-probe") == 0) {
+    return run_bus_probe(argv[2], domain);
+  }
   std::vector<std::size_t> fleets{1, 100};
   double seconds = 10.0, twin_rate = 100.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  int rounds = 1;
+  bool breakdown = false;
+  std::vector<std::string> designs{"bus", "timer", "twin_arrival"};
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--vehicles") {
+    if (a == "--breakdown") {
+      breakdown = true;
+      --i;  // a flag without a value
+    } else if (i + 1 >= argc) {
+      std::cerr << a << ": needs a value\n";
+      return 2;
+    } else if (a == "--vehicles") {
       fleets.clear();
       std::stringstream s(argv[i + 1]);
       for (std::string x; std::getline(s, x, ',');) fleets.push_back(std::stoul(x));
@@ -343,14 +464,30 @@ int main(int argc, char** argv) {
       seconds = std::stod(argv[i + 1]);
     } else if (a == "--twin-rate") {
       twin_rate = std::stod(argv[i + 1]);
+    } else if (a == "--designs") {
+      designs.clear();
+      std::stringstream s(argv[i + 1]);
+      for (std::string x; std::getline(s, x, ',');) {
+        if (x != "bus" && x != "timer" && x != "twin_arrival") {
+          std::cerr << "--designs: " << x << " is not one of bus, timer, twin_arrival\n";
+          return 2;
+        }
+        designs.push_back(x);
+      }
+      if (std::find(designs.begin(), designs.end(), "bus") == designs.end()) {
+        std::cerr << "--designs: bus (the baseline) must be one of them\n";
+        return 2;
+      }
+    } else if (a == "--rounds") {
+      rounds = std::max(1, std::atoi(argv[i + 1]));
     } else {
-      std::cerr << "usage: bench_d2p_gateway [--vehicles 1,100] [--seconds 10] [--twin-rate 100]\n";
+      std::cerr << "usage: bench_d2p_gateway [--vehicles 1,100] [--seconds 10] [--twin-rate 100] [--rounds 1]\n"
+                   "                         [--designs bus,timer,twin_arrival] [--breakdown]\n";
       return 2;
     }
   }
-  const char* env = std::getenv("VDT_DOMAIN_ID");
-  const int domain = env ? std::atoi(env) : 91;
-  std::printf("d2p-gateway benchmark (baseline: in-process 30 Hz sleep_until sampler sending straight to UDP)\n");
-  for (std::size_t n : fleets) run_case(n, seconds, twin_rate, domain);
+  std::printf("d2p-gateway benchmark: twin stamp -> setpoint datagram at the aircraft, timer vs twin_arrival trigger;\n"
+              "baseline: the bus latency alone (twin stamp -> a bus reader in another process), same run\n");
+  for (std::size_t n : fleets) run_case(designs, n, seconds, twin_rate, rounds, domain, breakdown);
   return 0;
 }

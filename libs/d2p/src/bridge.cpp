@@ -156,6 +156,11 @@ void Bridge::on_twin_state(const TwinSample& twin, const Instant& now, BridgeOut
   serve_slot(now, out);
 }
 
+std::optional<SteadyClock::time_point> Bridge::arrival_window_opens() const noexcept {
+  if (config_.setpoint_trigger != SetpointTrigger::twin_arrival || !streaming_state()) return std::nullopt;
+  return slot_due_ - period_ / 2;
+}
+
 std::chrono::nanoseconds Bridge::tick_phase() const noexcept {
   return config_.setpoint_trigger == SetpointTrigger::twin_arrival ? grace_ : nanoseconds::zero();
 }

@@ -3,7 +3,9 @@
 #include <poll.h>
 #include <sys/stat.h>
 
+#include <condition_variable>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -79,6 +81,11 @@ struct Gateway::Impl {
     std::tuple<EngagementState, bool, bool, std::uint32_t> last_key{EngagementState::disengaged, false, false, 0};
     bool published_once = false;
     Steady::time_point next_status{};
+    // twin_arrival, guarded by Impl::arrivals_mutex: the newest sample not yet handed to the bridge.
+    std::optional<d2p::TwinSample> arrived;
+    // twin_arrival: the bridge's arrival_window_opens() (steady ns; max: none), for the listener to tell
+    // whether a sample is due without taking the bridge's lock.
+    std::atomic<std::int64_t> window_opens_ns{std::numeric_limits<std::int64_t>::max()};
   };
 
   // Everything a bridge call asks for; the datagrams leave at once, the bus records after the lock is released.
@@ -125,17 +132,30 @@ struct Gateway::Impl {
   // Runs f(bridge, out) under the channel's lock, then publishes what it produced.
   template <class F>
   void with(Channel& ch, F&& f) {
+    Output out = run_locked(ch, std::forward<F>(f));
+    out.publish();
+  }
+
+  // f(bridge, out) under the channel's lock: the datagrams have left when it returns, the bus records wait in
+  // the Output for publish(). Many vehicles at once publish after all their datagrams are out.
+  template <class F>
+  Output run_locked(Channel& ch, F&& f) {
     Output out(*this, ch);
     {
       std::lock_guard lock(ch.mutex);
       f(ch.bridge, out);
+      if (hand_over_arrivals) {
+        const auto w = ch.bridge.arrival_window_opens();
+        ch.window_opens_ns.store(w ? w->time_since_epoch().count() : std::numeric_limits<std::int64_t>::max(),
+                                 std::memory_order_relaxed);
+      }
       if (out.physical) out.physical_sequence = ch.physical_sequence++;
       if (!out.reanchors.empty()) {
         out.reanchor_sequence = ch.reanchor_sequence;
         ch.reanchor_sequence += static_cast<std::uint32_t>(out.reanchors.size());
       }
     }
-    out.publish();
+    return out;
   }
 
   Impl(bus::Participant& p, GatewayConfig cfg, GatewayHooks hk)
@@ -155,8 +175,19 @@ struct Gateway::Impl {
       const auto it = index.find(std::string(s.vehicle_id().c_str()));
       if (it == index.end()) return;
       const d2p::TwinSample t = twin_sample(s);
-      // With the twin_arrival trigger the setpoint leaves from here, on this listener thread.
-      with(*it->second, [&](d2p::Bridge& b, Output& out) { b.on_twin_state(t, clock_now(), out); });
+      if (!hand_over_arrivals) {
+        with(*it->second, [&](d2p::Bridge& b, Output& out) { b.on_twin_state(t, clock_now(), out); });
+        return;
+      }
+      // Only a sample that falls due wakes the stream thread; the others wait for it (or for the tick).
+      const bool due = Steady::now().time_since_epoch().count() >= it->second->window_opens_ns.load(std::memory_order_relaxed);
+      {
+        std::lock_guard lock(arrivals_mutex);
+        if (!it->second->arrived) arrivals.push_back(it->second);
+        it->second->arrived = t;  // a newer sample replaces one not yet handed over: the bridge wants the newest
+        due_arrival = due_arrival || due;
+      }
+      if (due) arrivals_cv.notify_one();
     });
     command_reader.emplace(p, bus::topics::engagement_command, [this](const msg::EngagementCommand& c, const bus::SampleMeta& m) {
       if (!m.valid_data) return;
@@ -231,10 +262,49 @@ struct Gateway::Impl {
   }
 
   void tick_all() {
-    for (auto& ch : channels) {
-      with(*ch, [&](d2p::Bridge& b, Output& out) { b.tick(clock_now(), out); });
-      publish_status(*ch, false);
+    std::vector<Output> outs;
+    outs.reserve(channels.size());
+    for (auto& ch : channels) outs.push_back(run_locked(*ch, [&](d2p::Bridge& b, Output& out) { b.tick(clock_now(), out); }));
+    for (auto& o : outs) o.publish();
+    for (auto& ch : channels) publish_status(*ch, false);
+  }
+
+  // Until `deadline`: twin_arrival hands each arrived twin sample to its bridge as it comes (on this, the
+  // stream thread, so that datagrams and bus writes never hold up Fast DDS's receive thread); the timer
+  // trigger just sleeps.
+  void wait_handing_over(Steady::time_point deadline, std::stop_token stop) {
+    if (!hand_over_arrivals) {
+      std::this_thread::sleep_until(deadline);
+      return;
     }
+    while (!stop.stop_requested()) {
+      {
+        std::unique_lock lock(arrivals_mutex);
+        if (!arrivals_cv.wait_until(lock, stop, deadline, [this] { return due_arrival; })) break;
+        due_arrival = false;
+      }
+      hand_over();
+    }
+    hand_over();  // the tick that follows sees the newest states
+  }
+
+  // Every arrived twin sample to its bridge (which sends the ones that fall due).
+  void hand_over() {
+    std::vector<std::pair<Channel*, d2p::TwinSample>> batch;
+    {
+      std::lock_guard lock(arrivals_mutex);
+      for (Channel* c : arrivals) {
+        batch.emplace_back(c, *c->arrived);
+        c->arrived.reset();
+      }
+      arrivals.clear();
+    }
+    std::vector<Output> outs;
+    outs.reserve(batch.size());
+    for (const auto& [c, t] : batch) {
+      outs.push_back(run_locked(*c, [&](d2p::Bridge& b, Output& out) { b.on_twin_state(t, clock_now(), out); }));
+    }
+    for (auto& o : outs) o.publish();
   }
 
   void publish_status(Channel& ch, bool force) {
@@ -283,6 +353,14 @@ struct Gateway::Impl {
   std::optional<mavlink::SigningKey> key;
   // Every bridge's slot grid (start + k * period) and the stream thread's ticks share this origin.
   const d2p::Instant start = clock_now();
+  // twin_arrival: the DDS listener only hands the newest sample over, the stream thread sends. Sending from
+  // the listener itself (a datagram and a bus write per setpoint) held up Fast DDS's receive thread so that
+  // at 100 vehicles the twin states aged past the stale threshold (docs/D2P_GATEWAY.md, measured).
+  const bool hand_over_arrivals = config.bridge.setpoint_trigger == d2p::SetpointTrigger::twin_arrival;
+  std::mutex arrivals_mutex;
+  std::condition_variable_any arrivals_cv;
+  std::vector<Channel*> arrivals;  // channels whose `arrived` holds a sample, in order of arrival
+  bool due_arrival = false;        // one of them fell due: the stream thread hands them over now
   std::atomic<std::uint64_t> send_failures{0};
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<std::uint64_t> overruns{0};
@@ -338,7 +416,7 @@ void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
       im.overruns.fetch_add(1, std::memory_order_relaxed);
       next = now;
     }
-    std::this_thread::sleep_until(next);
+    im.wait_handing_over(next, stop);
   }
 
   // Let go of every aircraft that still follows its twin, with the configured action.

@@ -146,6 +146,12 @@ TEST(D2pSetpointTrigger, TwinArrivalSendsTheDueSampleAtThirtyHertzMean) {
   }
   EXPECT_EQ(sim.bridge->report(sim.t0 + 12s).setpoints_by_fallback, 0u) << "the twin served every slot";
   EXPECT_EQ(sim.bridge->report(sim.t0 + 12s).slots_skipped, 0u);
+  // What the gateway's listener reads to tell whether a sample is due: after the last send, within a period.
+  const auto opens = sim.bridge->arrival_window_opens();
+  ASSERT_TRUE(opens.has_value());
+  const auto& last = sim.out.setpoints.back().at.steady;
+  EXPECT_GT(*opens, last);
+  EXPECT_LE(*opens, last + sim.period);
   // PX4's rule: never 0.5 s (2 Hz) without a setpoint; here never more than a twin period past a slot.
   for (std::size_t i = 1; i < sent.size(); ++i) {
     const auto gap = sent[i].at.steady - sent[i - 1].at.steady;
@@ -165,6 +171,7 @@ TEST(D2pSetpointTrigger, TimerSamplesTheNewestStateUpToATwinPeriodOld) {
   for (const auto& s : sent) max_age = std::max(max_age, Sim::age_ms(s));
   EXPECT_GT(max_age, 5.0) << "the timer is out of phase with the twin: states wait for it";
   EXPECT_LE(max_age, 10.7 + 1e-9) << "never older than a twin period plus the bus delay";
+  EXPECT_FALSE(sim.bridge->arrival_window_opens().has_value()) << "the timer never sends on arrival";
 }
 
 TEST(D2pSetpointTrigger, LateMissingOrBurstyTwinSamplesStillGiveOneSetpointPerSlot) {
@@ -221,5 +228,6 @@ TEST(D2pSetpointTrigger, NothingIsSentOnArrivalBeforeTheEngagementStreams) {
     bridge.on_twin_state(t, t0 + i * kTwinPeriod, out);
   }
   EXPECT_TRUE(out.frames.empty()) << "disengaged: a twin sample alone sends nothing";
+  EXPECT_FALSE(bridge.arrival_window_opens().has_value());
   EXPECT_EQ(bridge.engagement(), EngagementState::disengaged);
 }

@@ -134,6 +134,9 @@ class Bridge {
   // time for twin_arrival (so that the tick finds the fallback due).
   [[nodiscard]] std::chrono::nanoseconds tick_phase() const noexcept;
   [[nodiscard]] std::chrono::nanoseconds stream_period() const noexcept { return period_; }
+  // twin_arrival while setpoints flow: from when on the next twin sample is sent on arrival (an owner may
+  // hand samples that arrive earlier over lazily). nullopt: no twin sample is sent on arrival now.
+  [[nodiscard]] std::optional<SteadyClock::time_point> arrival_window_opens() const noexcept;
 
   [[nodiscard]] LinkReport report(const Instant& now);
   [[nodiscard]] EngagementState engagement() const noexcept { return state_; }

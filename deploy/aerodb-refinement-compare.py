@@ -3,6 +3,7 @@
 each base coefficient on the test cases, for EHK and CFD alone, before and after the advised cases were added.
 Usage: aerodb-refinement-compare.py FIRST_ADVICE ROUND1_DIR ROUND2_DIR"""
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -52,6 +53,36 @@ def main():
               f"{change(a['holdout_rmse'], b['holdout_rmse'])} | {fmt(a['holdout_high_only_rmse'])} | "
               f"{fmt(b['holdout_high_only_rmse'])} | {change(a['holdout_high_only_rmse'], b['holdout_high_only_rmse'])} | "
               f"{fmt(a['loo_rmse'])} | {fmt(b['loo_rmse'])} |")
+    # Per test case: where it is, how close the advice came to it, and each coefficient's error in both rounds.
+    advised = [(c["alpha_deg"], c["beta_deg"]) for c in load(first_advice)["cases"]]
+    points = {}
+    for name in t1:
+        if name not in t2:
+            continue
+        for p1, p2 in zip(t1[name].get("holdout_points", []), t2[name].get("holdout_points", [])):
+            site = tuple(round(math.degrees(v), 2) for v in p1["x"])
+            points.setdefault(site, {})[name[:-2]] = (p1["hf"], p1["fused"] - p1["hf"], p2["fused"] - p2["hf"])
+    if points:
+        coefficients = list(next(iter(points.values())).keys())
+        print("\nEach held-out case: distance to the nearest advised site, and the error of EHK (round 1 -> round 2):\n")
+        print("| case (alpha, beta deg) | nearest advised (deg) | " + " | ".join(coefficients) + " |")
+        print("|---|---|" + "---|" * len(coefficients))
+        for site, errs in sorted(points.items()):
+            near = min(math.dist(site, a) for a in advised)
+            cells = [f"{errs[c][1]:+.4f} -> {errs[c][2]:+.4f}" if c in errs else "-" for c in coefficients]
+            print(f"| {site[0]:.2f}, {site[1]:.2f} | {near:.1f} | " + " | ".join(cells) + " |")
+        far = [s for s in points if min(math.dist(s, a) for a in advised) > 2.0]
+        if len(far) < len(points):
+            print(f"\nOver the {len(far)} held-out cases more than 2 deg from every advised site (RMSE, round 1 -> round 2):\n")
+            print("| coefficient | EHK round 1 | EHK round 2 |")
+            print("|---|---|---|")
+            for c in coefficients:
+                e1 = [points[s][c][1] for s in far if c in points[s]]
+                e2 = [points[s][c][2] for s in far if c in points[s]]
+                if e1:
+                    r = lambda e: math.sqrt(sum(x * x for x in e) / len(e))
+                    print(f"| {c} | {r(e1):.4f} | {r(e2):.4f} |")
+
     sources = []
     for t in t2.values():
         for e in t["holdout_low_alone"]:

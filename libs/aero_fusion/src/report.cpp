@@ -105,6 +105,9 @@ ReportFiles write_report(const TrainingSpec& spec, const TrainingResult& r, cons
     ordered_json alone = ordered_json::array(), held = ordered_json::array();
     for (const auto& e : t.low_at_high) alone.push_back({{"source", e.source}, {"rmse", number_or_null(e.rmse)}, {"samples", e.samples}});
     for (const auto& e : t.holdout_low) held.push_back({{"source", e.source}, {"rmse", number_or_null(e.rmse)}, {"samples", e.samples}});
+    ordered_json points = ordered_json::array();
+    for (const auto& h : t.holdout_points)
+      points.push_back({{"x", h.x}, {"hf", h.hf}, {"fused", h.fused}, {"hf_alone", number_or_null(h.high_only)}});
     tables.push_back({{"table", aero::table_name(t.table)},
                       {"high", t.high},
                       {"high_samples", t.high_samples},
@@ -116,6 +119,7 @@ ReportFiles write_report(const TrainingSpec& spec, const TrainingResult& r, cons
                       {"holdout_samples", t.holdout_samples},
                       {"holdout_rmse", number_or_null(t.holdout_rmse)},
                       {"holdout_high_only_rmse", number_or_null(t.holdout_high_only_rmse)},
+                      {"holdout_points", points},
                       {"process_variance", t.process_variance},
                       {"log_likelihood", t.log_likelihood},
                       {"fit_seconds", t.fit_seconds},

@@ -212,6 +212,7 @@ TrainingResult train(const TrainingSpec& spec, const ProgressSink& progress) {
     const auto& hf_set = datasets[index_of(group.high)];
     const auto hf = extract(hf_set, group.term, job.coefficient, training);
     const auto hf_held = extract(hf_set, group.term, job.coefficient, held);
+    Eigen::VectorXd high_only_held;  // the HF source alone at the held-out samples (EHK only)
     const auto t_fit = Clock::now();
     TableReport r;
     r.table = id;
@@ -303,7 +304,11 @@ TrainingResult train(const TrainingSpec& spec, const ProgressSink& progress) {
       tracker.finished(Stage::kFittingHigh, table, fused[i]->log_likelihood());
       const auto alone = surrogate::Kriging::fit(hf.X, hf.y, options_for(group.term, hf.name + " alone"));
       r.high_only_loo_rmse = alone.leave_one_out().rmse;
-      if (hf_held.y.size() > 0) r.holdout_high_only_rmse = rmse(alone.predict(hf_held.X, false).value, hf_held.y);
+      if (hf_held.y.size() > 0) {
+        const Eigen::VectorXd p = alone.predict(hf_held.X, false).value;
+        r.holdout_high_only_rmse = rmse(p, hf_held.y);
+        high_only_held = p;
+      }
       tracker.finished(Stage::kFittingHigh, table + " (" + group.high + " alone)", alone.diagnostics().log_likelihood);
     } else {
       fused[i].emplace(id, surrogate::Kriging::fit(hf.X, hf.y, options_for(group.term, hf.name)));
@@ -319,6 +324,14 @@ TrainingResult train(const TrainingSpec& spec, const ProgressSink& progress) {
       Eigen::VectorXd p(hf_held.y.size());
       for (Eigen::Index k = 0; k < p.size(); ++k) p[k] = m.predict(hf_held.X.row(k).transpose()).value;
       r.holdout_rmse = rmse(p, hf_held.y);
+      for (Eigen::Index k = 0; k < p.size(); ++k) {
+        HeldOutPoint h;
+        for (Eigen::Index c = 0; c < hf_held.X.cols(); ++c) h.x.push_back(hf_held.X(k, c));
+        h.hf = hf_held.y[k];
+        h.fused = p[k];
+        if (high_only_held.size() == p.size()) h.high_only = high_only_held[k];
+        r.holdout_points.push_back(std::move(h));
+      }
     }
     r.fit_seconds = seconds_since(t_fit);
     reports[i] = std::move(r);

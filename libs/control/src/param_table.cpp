@@ -8,12 +8,13 @@
 namespace vdt::control {
 namespace param_detail {
 
-namespace {
 std::string with_unit(double v, const Unit& u) {
   std::string s = format_number(v);
   if (!u.file.empty() && u.file != "-") s += " " + std::string(u.file);
   return s;
 }
+
+namespace {
 std::string range_text(const Unit& u, double min, double max) {
   std::string s = "[" + format_number(min) + ", " + format_number(max) + "]";
   if (!u.file.empty() && u.file != "-") s += " " + std::string(u.file);

@@ -303,5 +303,30 @@ TEST_F(Fusion, AdviceGoesWhereNoHighFidelitySampleIsAndSpreadsOut) {
   EXPECT_GE(cases[0].score, cases[1].score);
 }
 
+
+// A held-out HF case is left out of the fit and reported: one sample fewer in training, its site, its value and
+// both predictions in the report, and the RMSE the same as the one point's error.
+TEST(FusionRules, AHeldOutCaseIsLeftOutOfTrainingAndReportedPointByPoint) {
+  const fs::path dir = temp_dir("holdout");
+  const auto base = aero::read_aerodb(kBase);
+  write_source(dir / "hf.csv", "hf", true, 14, 5, base.reference());
+  write_source(dir / "lf.csv", "lf", false, 120, 6, base.reference());
+  std::ofstream(dir / "spec.yaml") << spec_text("  holdout: [[10, 0]]\n");
+  const auto result = train(load_spec(dir / "spec.yaml"));
+  const auto& cl = result.tables[0];
+  ASSERT_EQ(aero::table_name(cl.table), "CL_0");
+  EXPECT_EQ(cl.high_samples, 19) << "the 20 HF sites of the suite above less the held-out one";
+  ASSERT_EQ(cl.holdout_samples, 1);
+  ASSERT_EQ(cl.holdout_points.size(), 1u);
+  const auto& p = cl.holdout_points[0];
+  ASSERT_EQ(p.x.size(), 2u);
+  EXPECT_NEAR(p.x[0], 10 * kDeg, 1e-12);
+  EXPECT_NEAR(p.x[1], 0.0, 1e-12);
+  EXPECT_NEAR(std::abs(p.fused - p.hf), cl.holdout_rmse, 1e-12);
+  EXPECT_NEAR(std::abs(p.high_only - p.hf), cl.holdout_high_only_rmse, 1e-12);
+  EXPECT_LT(std::abs(p.fused - p.hf), 0.1 * std::abs(p.hf)) << "a point inside the data is predicted, not guessed";
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vdt::aero_fusion

@@ -38,6 +38,14 @@ struct SourceError {
   int samples = 0;
 };
 
+// One held-out HF sample: where it is, its value, and what the fused model and the HF source alone predict there.
+struct HeldOutPoint {
+  std::vector<double> x;  // the table's coordinates (alpha, |beta| in rad for base terms)
+  double hf = 0.0;
+  double fused = 0.0;
+  double high_only = kNotMeasured;  // EHK only
+};
+
 // What the report says about one table.
 struct TableReport {
   aero::TableId table{};
@@ -54,6 +62,7 @@ struct TableReport {
   int holdout_samples = 0;
   double holdout_rmse = kNotMeasured, holdout_high_only_rmse = kNotMeasured;
   std::vector<SourceError> holdout_low;
+  std::vector<HeldOutPoint> holdout_points;
   double fit_seconds = 0.0;
   std::vector<std::string> warnings;
 };

@@ -1,11 +1,11 @@
 #pragma once
-// A parameter set is one table (PX4's *_params.yaml + DEFINE_PARAMETERS shape): each row names the key as it is
-// written in the YAML file, the member it fills, the unit in the file and in the struct (degrees at the edge,
-// radians inside), the bounds in the file's unit and what the parameter does. The same rows
-//   - load a file section (load_params: config::ConfigError naming file, line, key and the bound in the key's unit),
-//   - validate a set built in code (check_params: ControlParameterError, same bounds, same unit),
-//   - give the defaults (read from a default-constructed set, so each default is written once, in the struct),
-//   - and write the parameter reference (document_params -> docs/CONTROL_PARAMETERS.md, checked by a test).
+// A parameter set is one table (PX4's *_params.yaml + DEFINE_PARAMETERS shape): each row names the key as it
+// is written in the YAML file, the member it fills, the unit in the file and in the struct (degrees at the
+// edge, radians inside), the bounds in the file's unit and what the parameter does. The same rows
+// - load a file section (load_params: config::ConfigError with file, line, key, bound in the key's unit),
+// - validate a set built in code (check_params: ControlParameterError, same bounds, same unit),
+// - give the defaults (read from a default-constructed set: each default is written once, in the struct),
+// - and write the reference (document_params -> docs/CONTROL_PARAMETERS.md, checked by a test).
 // Only vdt::config is used, so the shape can serve any service's config; see docs/ARCHITECTURE.md.
 #include <Eigen/Core>
 #include <functional>
@@ -124,10 +124,13 @@ struct ParamSet {
 namespace param_detail {
 std::string join_path(const std::string& path, std::string_view key);
 std::string format_number(double v);
+// "600 deg/s"; a pure number ("-") without a unit.
+std::string with_unit(double v, const Unit& u);
 // Reads a number from `n`, refuses it outside [min, max] (file unit) with the bound in that unit; returns it
 // in the struct's unit.
 double read_number(const config::Node& n, const Unit& u, double min, double max);
-// Finite and within [min, max] converted to the struct's unit, else ControlParameterError with the value and bounds in the file's unit.
+// Finite and within [min, max] converted to the struct's unit, else ControlParameterError with the value and
+// the bounds in the file's unit.
 void check_number(const std::string& path, double internal, const Unit& u, double min, double max);
 // "must be at least fixed_wing.tecs.airspeed_min_mps (15 m/s)": values in the file's unit.
 std::string order_reason(const Order& o, const Unit& u, const std::string& other_path, double other_internal);
@@ -186,7 +189,7 @@ void check_params(const ParamSet<P>& set, const P& v, const std::string& path) {
   for (const auto& p : set.params) {
     const std::string key = param_detail::join_path(path, p.key);
     if (const auto* m = std::get_if<double P::*>(&p.member)) {
-      param_detail::check_number(key, v.**m, p.unit, p.min, p.max);
+      param_detail::check_number(key, v.*(*m), p.unit, p.min, p.max);
     } else {
       const Eigen::Vector3d& x = v.*std::get<Eigen::Vector3d P::*>(p.member);
       for (int k = 0; k < 3; ++k)
@@ -207,7 +210,7 @@ void load_params(const ParamSet<P>& set, const config::Node& n, P& v) {
     const auto child = n.find(p.key);
     if (!child) continue;
     if (const auto* m = std::get_if<double P::*>(&p.member)) {
-      v.**m = param_detail::read_number(*child, p.unit, p.min, p.max);
+      v.*(*m) = param_detail::read_number(*child, p.unit, p.min, p.max);
     } else {
       const auto elements = child->elements();
       if (elements.size() != 3) child->fail("needs three values (roll, pitch, yaw)");
@@ -218,7 +221,7 @@ void load_params(const ParamSet<P>& set, const config::Node& n, P& v) {
     }
   }
   for (const auto& c : set.choices) {
-    if (!n.has(std::string(c.key))) continue;
+    if (!n.has(c.key)) continue;
     std::vector<std::string> words(c.words.begin(), c.words.end());
     c.set(v, n.get_choice(c.key, words));
   }
@@ -233,11 +236,9 @@ void load_params(const ParamSet<P>& set, const config::Node& n, P& v) {
       const auto other = n.find(o->other);
       (other ? *other : n)
           .fail("breaks the rule on " + param_detail::join_path(n.path(), o->key) + " (default " +
-                param_detail::format_number(a.unit.to_file(scalar_of(a, v))) + " " + std::string(a.unit.file) +
-                "), which " + reason);
+                param_detail::with_unit(a.unit.to_file(scalar_of(a, v)), a.unit) + "), which " + reason);
     }
-    child->fail("value " + param_detail::format_number(a.unit.to_file(scalar_of(a, v))) + " " +
-                std::string(a.unit.file) + " " + reason);
+    child->fail("value " + param_detail::with_unit(a.unit.to_file(scalar_of(a, v)), a.unit) + " " + reason);
   }
 }
 
@@ -252,7 +253,7 @@ void document_params(const ParamSet<P>& set, const P& defaults, const std::strin
     if (p.unit.internal != p.unit.file) unit += " (" + std::string(p.unit.internal) + " inside)";
     std::string def;
     if (const auto* m = std::get_if<double P::*>(&p.member)) {
-      def = param_detail::format_number(p.unit.to_file(defaults.**m));
+      def = param_detail::format_number(p.unit.to_file(defaults.*(*m)));
     } else {
       const Eigen::Vector3d& x = defaults.*std::get<Eigen::Vector3d P::*>(p.member);
       def = "[" + param_detail::format_number(p.unit.to_file(x[0])) + ", " +

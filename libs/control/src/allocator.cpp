@@ -79,10 +79,12 @@ const ParamSet<AllocatorParams>& AllocatorParams::table() {
            "rudder deflection (what the ruddervators have left around the elevator)"},
           {"differential_tilt_max_deg", &P::differential_tilt_max_rad, units::kDeg, 0.0, 28.0,
            "largest left/right front-tilt difference used for yaw; 0 turns it off"},
-          {"cl_delta_a", &P::cl_delta_a, si("1/rad"), -5.0, 5.0, "roll moment derivative of the aileron (AeroDB)"},
+          {"cl_delta_a", &P::cl_delta_a, si("1/rad"), -5.0, 5.0,
+           "roll moment derivative of the aileron (AeroDB)"},
           {"cm_delta_e", &P::cm_delta_e, si("1/rad"), -10.0, 10.0,
            "pitch moment derivative of the elevator (AeroDB)"},
-          {"cn_delta_r", &P::cn_delta_r, si("1/rad"), -5.0, 5.0, "yaw moment derivative of the rudder (AeroDB)"},
+          {"cn_delta_r", &P::cn_delta_r, si("1/rad"), -5.0, 5.0,
+           "yaw moment derivative of the rudder (AeroDB)"},
           {"wing_area_m2", &P::wing_area_m2, si("m^2"), 1e-3, 100.0, "reference area"},
           {"span_m", &P::span_m, si("m"), 1e-2, 100.0, "reference span"},
           {"chord_m", &P::chord_m, si("m"), 1e-3, 10.0, "reference chord"},
@@ -90,7 +92,9 @@ const ParamSet<AllocatorParams>& AllocatorParams::table() {
   return set;
 }
 
-void AllocatorParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void AllocatorParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 ControlAllocator::ControlAllocator(const AllocatorParams& p, const propulsion::PropulsionParams& propulsion)
     : p_(p),

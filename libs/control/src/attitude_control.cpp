@@ -17,7 +17,8 @@ const ParamSet<AttitudeControlParams>& AttitudeControlParams::table() {
           {"roll_p", &P::roll_p, si("1/s"), 0.0, 30.0, "MC_ROLL_P"},
           {"pitch_p", &P::pitch_p, si("1/s"), 0.0, 30.0, "MC_PITCH_P"},
           {"yaw_p", &P::yaw_p, si("1/s"), 0.0, 30.0, "MC_YAW_P"},
-          {"yaw_weight", &P::yaw_weight, si("-"), 0.0, 1.0, "MC_YAW_WEIGHT: share of yaw in the attitude error"},
+          {"yaw_weight", &P::yaw_weight, si("-"), 0.0, 1.0,
+           "MC_YAW_WEIGHT: share of yaw in the attitude error"},
           {"roll_rate_max_deg_s", &P::roll_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_ROLLRATE_MAX"},
           {"pitch_rate_max_deg_s", &P::pitch_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_PITCHRATE_MAX"},
           {"yaw_rate_max_deg_s", &P::yaw_rate_max, units::kDegPerS, 0.0, 1000.0, "MC_YAWRATE_MAX"},
@@ -25,7 +26,9 @@ const ParamSet<AttitudeControlParams>& AttitudeControlParams::table() {
   return set;
 }
 
-void AttitudeControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void AttitudeControlParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 AttitudeControl::AttitudeControl(const AttitudeControlParams& p) : p_(p) { p_.validate(); }
 

@@ -19,8 +19,8 @@ ControlParameterError::ControlParameterError(const std::string& parameter, doubl
                                              const std::string& reason)
     : ControlParameterError(parameter, value, "", reason) {}
 
-ControlParameterError::ControlParameterError(const std::string& parameter, double value, std::string_view unit,
-                                             const std::string& reason)
+ControlParameterError::ControlParameterError(const std::string& parameter, double value,
+                                             std::string_view unit, const std::string& reason)
     : std::invalid_argument(parameter_message(parameter, value, unit, reason)),
       parameter_(parameter),
       value_(value) {}

@@ -24,7 +24,9 @@ const ParamSet<FwAttitudeParams>& FwAttitudeParams::table() {
   return set;
 }
 
-void FwAttitudeParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void FwAttitudeParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 FwAttitudeControl::FwAttitudeControl(const FwAttitudeParams& p) : p_(p) { p_.validate(); }
 

@@ -35,12 +35,15 @@ const ParamSet<FwNavigationParams>& FwNavigationParams::table() {
            "velocity mode locks the line once the ground course is this close to the command"},
       },
       {choice("loiter_direction", &P::loiter_direction,
-              {{"clockwise", LoiterDirection::kClockwise}, {"counter-clockwise", LoiterDirection::kCounterClockwise}},
+              {{"clockwise", LoiterDirection::kClockwise},
+               {"counter-clockwise", LoiterDirection::kCounterClockwise}},
               "loiter direction seen from above")}};
   return set;
 }
 
-void FwNavigationParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void FwNavigationParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 FwNavigator::FwNavigator(const FwNavigationParams& p, const TecsParams& tecs, const L1Params& l1)
     : p_(p), tecs_(tecs), l1_(l1) {

@@ -18,17 +18,20 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 const ParamSet<L1Params>& L1Params::table() {
   using P = L1Params;
   using units::si;
-  static const ParamSet<P> set{"fixed_wing.l1",
-                               "L1 lateral guidance: roll setpoint toward a point one L1 distance ahead.",
-                               {
-                                   {"period_s", &P::period_s, si("s"), 1.0, 100.0, "FW_L1_PERIOD"},
-                                   {"damping", &P::damping, si("-"), 0.1, 2.0, "FW_L1_DAMPING"},
-                                   {"roll_max_deg", &P::roll_max_rad, units::kDeg, 0.0, 70.0, "FW_R_LIM: bank limit"},
-                               }};
+  static const ParamSet<P> set{
+      "fixed_wing.l1",
+      "L1 lateral guidance: roll setpoint toward a point one L1 distance ahead.",
+      {
+          {"period_s", &P::period_s, si("s"), 1.0, 100.0, "FW_L1_PERIOD"},
+          {"damping", &P::damping, si("-"), 0.1, 2.0, "FW_L1_DAMPING"},
+          {"roll_max_deg", &P::roll_max_rad, units::kDeg, 0.0, 70.0, "FW_R_LIM: bank limit"},
+      }};
   return set;
 }
 
-void L1Params::validate() const { check_params(table(), *this, std::string(table().path)); }
+void L1Params::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 L1Guidance::L1Guidance(const L1Params& p) : p_(p) { p_.validate(); }
 

@@ -11,13 +11,16 @@ const ParamSet<LandDetectorParams>& LandDetectorParams::table() {
   using units::si;
   static const ParamSet<P> set{
       "modes.land_detector",
-      "Land detector: ground contact when trying to descend without moving at low thrust; landed once that lasts.",
+      "Land detector: ground contact when trying to descend without moving at low thrust; landed once that "
+      "lasts.",
       {
           {"vertical_speed_max_mps", &P::vertical_speed_max_mps, si("m/s"), 0.01, 5.0, "LNDMC_Z_VEL_MAX"},
-          {"horizontal_speed_max_mps", &P::horizontal_speed_max_mps, si("m/s"), 0.01, 5.0, "LNDMC_XY_VEL_MAX"},
+          {"horizontal_speed_max_mps", &P::horizontal_speed_max_mps, si("m/s"), 0.01, 5.0,
+           "LNDMC_XY_VEL_MAX"},
           {"thrust_fraction", &P::thrust_fraction, si("-"), 0.05, 1.0,
            "of the hover thrust: below it the weight is on the gear"},
-          {"ground_contact_time_s", &P::ground_contact_time_s, si("s"), 0.0, 10.0, "ground contact after this long"},
+          {"ground_contact_time_s", &P::ground_contact_time_s, si("s"), 0.0, 10.0,
+           "ground contact after this long"},
           {"landed_time_s", &P::landed_time_s, si("s"), 0.0, 10.0, "landed this long after ground contact"},
           {"takeoff_height_m", &P::takeoff_height_m, si("m"), 0.01, 10.0,
            "above the touchdown point: airborne again"},
@@ -25,7 +28,9 @@ const ParamSet<LandDetectorParams>& LandDetectorParams::table() {
   return set;
 }
 
-void LandDetectorParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void LandDetectorParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 LandDetector::LandDetector(const LandDetectorParams& p) : p_(p) { p_.validate(); }
 

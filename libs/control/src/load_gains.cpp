@@ -18,12 +18,15 @@ const ParamSet<WingLiftParams>& WingLiftParams::table() {
           {"cl0", &P::cl0, si("-"), -2.0, 2.0, "CL at zero angle of attack"},
           {"cl_alpha", &P::cl_alpha, si("1/rad"), 0.0, 10.0, "lift slope"},
           {"cl_max", &P::cl_max, si("-"), 0.0, 3.0, "largest CL (stall near 10 deg)"},
-          {"min_airspeed_mps", &P::min_airspeed_mps, si("m/s"), 0.0, 30.0, "no lift is counted below this airspeed"},
+          {"min_airspeed_mps", &P::min_airspeed_mps, si("m/s"), 0.0, 30.0,
+           "no lift is counted below this airspeed"},
       }};
   return set;
 }
 
-void WingLiftParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void WingLiftParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 const ParamSet<ModeParams>& ModeParams::table() {
   using P = ModeParams;
@@ -32,11 +35,14 @@ const ParamSet<ModeParams>& ModeParams::table() {
       "modes",
       "Flight modes: take-off, landing, waypoints, commanded yaw rate, hold after a back transition.",
       {
-          {"takeoff_speed_mps", &P::takeoff_speed_mps, si("m/s"), 0.1, 10.0, "MPC_TKO_SPEED: climb speed of take-off"},
+          {"takeoff_speed_mps", &P::takeoff_speed_mps, si("m/s"), 0.1, 10.0,
+           "MPC_TKO_SPEED: climb speed of take-off"},
           {"takeoff_done_m", &P::takeoff_done_m, si("m"), 0.01, 10.0,
            "take-off ends (to Hold) within this of the take-off altitude, nearly still"},
-          {"land_speed_mps", &P::land_speed_mps, si("m/s"), 0.1, 5.0, "MPC_LAND_SPEED: descent speed of landing"},
-          {"waypoint_acceptance_m", &P::waypoint_acceptance_m, si("m"), 0.05, 100.0, "waypoint reached within this"},
+          {"land_speed_mps", &P::land_speed_mps, si("m/s"), 0.1, 5.0,
+           "MPC_LAND_SPEED: descent speed of landing"},
+          {"waypoint_acceptance_m", &P::waypoint_acceptance_m, si("m"), 0.05, 100.0,
+           "waypoint reached within this"},
           {"default_speed_mps", &P::default_speed_mps, si("m/s"), 0.1, 50.0,
            "speed of waypoints and position targets that give none"},
           {"yaw_rate_max_deg_s", &P::yaw_rate_max, units::kDegPerS, 0.0, 1000.0, "commanded yaw rate limit"},
@@ -49,7 +55,9 @@ const ParamSet<ModeParams>& ModeParams::table() {
   return set;
 }
 
-void ModeParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void ModeParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 const ParamSet<MulticopterGains>& MulticopterGains::table() {
   using P = MulticopterGains;
@@ -68,35 +76,37 @@ const ParamSet<MulticopterGains>& MulticopterGains::table() {
 
 const ParamSet<FixedWingGains>& FixedWingGains::table() {
   using P = FixedWingGains;
-  static const ParamSet<P> set{"fixed_wing",
-                               "",
-                               {},
-                               {},
-                               {},
-                               {section("tecs", &P::tecs, &TecsParams::table), section("l1", &P::l1, &L1Params::table),
-                                section("attitude", &P::attitude, &FwAttitudeParams::table),
-                                section("rate", &P::rate, &RateControlParams::table),
-                                section("navigation", &P::navigation, &FwNavigationParams::table)}};
+  static const ParamSet<P> set{
+      "fixed_wing",
+      "",
+      {},
+      {},
+      {},
+      {section("tecs", &P::tecs, &TecsParams::table), section("l1", &P::l1, &L1Params::table),
+       section("attitude", &P::attitude, &FwAttitudeParams::table),
+       section("rate", &P::rate, &RateControlParams::table),
+       section("navigation", &P::navigation, &FwNavigationParams::table)}};
   return set;
 }
 
 const ParamSet<ControlGains>& ControlGains::table() {
   using P = ControlGains;
-  static const ParamSet<P> set{"",
-                               "",
-                               {},
-                               {},
-                               {},
-                               {section("multicopter", &P::mc, &MulticopterGains::table),
-                                section("fixed_wing", &P::fw, &FixedWingGains::table),
-                                section("vtol", &P::vtol, &VtolParams::table),
-                                section("allocation", &P::allocation, &AllocatorParams::table),
-                                section("lift", &P::lift, &WingLiftParams::table),
-                                section("modes", &P::modes, &ModeParams::table)}};
+  static const ParamSet<P> set{
+      "",
+      "",
+      {},
+      {},
+      {},
+      {section("multicopter", &P::mc, &MulticopterGains::table),
+       section("fixed_wing", &P::fw, &FixedWingGains::table), section("vtol", &P::vtol, &VtolParams::table),
+       section("allocation", &P::allocation, &AllocatorParams::table),
+       section("lift", &P::lift, &WingLiftParams::table), section("modes", &P::modes, &ModeParams::table)}};
   return set;
 }
 
-void ControlGains::validate() const { check_params(table(), *this, ""); }
+void ControlGains::validate() const {
+  check_params(table(), *this, "");
+}
 
 ControlGains load_control_gains(const config::Node& root) {
   ControlGains g;

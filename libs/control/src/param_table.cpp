@@ -47,7 +47,8 @@ void check_number(const std::string& path, double internal, const Unit& u, doubl
                               "must lie in " + range_text(u, min, max));
 }
 
-std::string order_reason(const Order& o, const Unit& u, const std::string& other_path, double other_internal) {
+std::string order_reason(const Order& o, const Unit& u, const std::string& other_path,
+                         double other_internal) {
   std::string s = o.relation == Relation::kAtLeast ? "must be at least " : "must be at most ";
   s += other_path + " (" + with_unit(u.to_file(other_internal), u) + ")";
   if (o.margin != 0.0) s += (o.relation == Relation::kAtLeast ? " + " : " - ") + with_unit(o.margin, u);

@@ -19,16 +19,21 @@ const ParamSet<PositionControlParams>& PositionControlParams::table() {
           {"z_p", &P::z_p, si("1/s"), 0.0, 20.0, "MPC_Z_P: vertical position error to velocity"},
           {"xy_vel_max_mps", &P::xy_vel_max, si("m/s"), 0.1, 50.0, "MPC_XY_VEL_MAX: horizontal speed limit"},
           {"z_vel_max_up_mps", &P::z_vel_max_up, si("m/s"), 0.1, 20.0, "MPC_Z_VEL_MAX_UP: climb speed limit"},
-          {"z_vel_max_down_mps", &P::z_vel_max_down, si("m/s"), 0.1, 20.0, "MPC_Z_VEL_MAX_DN: descent speed limit"},
+          {"z_vel_max_down_mps", &P::z_vel_max_down, si("m/s"), 0.1, 20.0,
+           "MPC_Z_VEL_MAX_DN: descent speed limit"},
           {"acc_hor_max_mps2", &P::acc_hor_max, si("m/s^2"), 0.1, 50.0,
-           "MPC_ACC_HOR: horizontal velocity setpoint slew (steps become ramps, their acceleration fed forward)"},
+           "MPC_ACC_HOR: horizontal velocity setpoint slew (steps become ramps, their acceleration fed "
+           "forward)"},
           {"acc_up_max_mps2", &P::acc_up_max, si("m/s^2"), 0.1, 50.0, "MPC_ACC_UP_MAX: upward setpoint slew"},
-          {"acc_down_max_mps2", &P::acc_down_max, si("m/s^2"), 0.1, 50.0, "MPC_ACC_DOWN_MAX: downward setpoint slew"},
+          {"acc_down_max_mps2", &P::acc_down_max, si("m/s^2"), 0.1, 50.0,
+           "MPC_ACC_DOWN_MAX: downward setpoint slew"},
       }};
   return set;
 }
 
-void PositionControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void PositionControlParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 Eigen::Vector3d VelocitySlew::update(const Eigen::Vector3d& target, const Eigen::Vector3d& velocity, double dt,
                                      Eigen::Vector3d& acc_ff) {

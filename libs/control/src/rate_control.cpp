@@ -10,16 +10,17 @@ namespace vdt::control {
 const ParamSet<AxisGains>& AxisGains::table() {
   using P = AxisGains;
   using units::si;
-  static const ParamSet<P> set{"",
-                               "",
-                               {
-                                   {"p", &P::p, si("1/(rad/s)"), 0.0, 50.0, "rate error to normalised torque"},
-                                   {"i", &P::i, si("1/rad"), 0.0, 50.0, "integral of the rate error"},
-                                   {"d", &P::d, si("1/(rad/s^2)"), 0.0, 5.0, "on the filtered angular acceleration"},
-                                   {"ff", &P::ff, si("1/(rad/s)"), 0.0, 50.0, "rate setpoint feed-forward"},
-                                   {"integral_limit", &P::integral_limit, si("-"), 0.0, 1.0,
-                                    "limit of |integral| (normalised torque)"},
-                               }};
+  static const ParamSet<P> set{
+      "",
+      "",
+      {
+          {"p", &P::p, si("1/(rad/s)"), 0.0, 50.0, "rate error to normalised torque"},
+          {"i", &P::i, si("1/rad"), 0.0, 50.0, "integral of the rate error"},
+          {"d", &P::d, si("1/(rad/s^2)"), 0.0, 5.0, "on the filtered angular acceleration"},
+          {"ff", &P::ff, si("1/(rad/s)"), 0.0, 50.0, "rate setpoint feed-forward"},
+          {"integral_limit", &P::integral_limit, si("-"), 0.0, 1.0,
+           "limit of |integral| (normalised torque)"},
+      }};
   return set;
 }
 
@@ -42,7 +43,9 @@ const ParamSet<RateControlParams>& RateControlParams::table() {
   return set;
 }
 
-void RateControlParams::validate(const std::string& prefix) const { check_params(table(), *this, prefix); }
+void RateControlParams::validate(const std::string& prefix) const {
+  check_params(table(), *this, prefix);
+}
 
 RateControl::RateControl(const RateControlParams& p, const std::string& prefix) : p_(p) { p_.validate(prefix); }
 

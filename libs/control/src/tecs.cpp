@@ -20,21 +20,26 @@ const ParamSet<TecsParams>& TecsParams::table() {
           {"airspeed_trim_mps", &P::airspeed_trim_mps, si("m/s"), 1.0, 100.0, "FW_AIRSPD_TRIM"},
           {"airspeed_min_mps", &P::airspeed_min_mps, si("m/s"), 1.0, 100.0, "FW_AIRSPD_MIN"},
           {"airspeed_max_mps", &P::airspeed_max_mps, si("m/s"), 1.0, 100.0, "FW_AIRSPD_MAX"},
-          {"altitude_gain", &P::altitude_gain, si("1/s"), 0.0, 5.0, "1 / FW_T_ALT_TC: altitude error to climb rate"},
+          {"altitude_gain", &P::altitude_gain, si("1/s"), 0.0, 5.0,
+           "1 / FW_T_ALT_TC: altitude error to climb rate"},
           {"airspeed_gain", &P::airspeed_gain, si("1/s"), 0.0, 5.0,
            "1 / FW_T_TAS_TC: airspeed error to acceleration"},
           {"climb_max_mps", &P::climb_max_mps, si("m/s"), 0.0, 20.0, "FW_T_CLMB_MAX"},
           {"sink_max_mps", &P::sink_max_mps, si("m/s"), 0.0, 20.0, "FW_T_SINK_MAX"},
           {"acceleration_max_mps2", &P::acceleration_max_mps2, si("m/s^2"), 0.0, 20.0, "airspeed rate limit"},
-          {"thrust_trim_n", &P::thrust_trim_n, si("N"), 0.0, 1000.0, "front-rotor thrust at the airplane-mode trim"},
+          {"thrust_trim_n", &P::thrust_trim_n, si("N"), 0.0, 1000.0,
+           "front-rotor thrust at the airplane-mode trim"},
           {"thrust_max_n", &P::thrust_max_n, si("N"), 0.0, 1000.0, "largest forward thrust"},
-          {"thrust_damping", &P::thrust_damping, si("-"), 0.0, 20.0, "on the total energy rate error (x m g / V)"},
+          {"thrust_damping", &P::thrust_damping, si("-"), 0.0, 20.0,
+           "on the total energy rate error (x m g / V)"},
           {"thrust_integral", &P::thrust_integral, si("1/s"), 0.0, 20.0, "integral of the energy rate error"},
-          {"pitch_trim_deg", &P::pitch_trim_rad, units::kDeg, -30.0, 30.0, "pitch at zero energy balance error"},
+          {"pitch_trim_deg", &P::pitch_trim_rad, units::kDeg, -30.0, 30.0,
+           "pitch at zero energy balance error"},
           {"speed_weight", &P::speed_weight, si("-"), 0.0, 2.0,
            "FW_T_SPDWEIGHT: 0 pitch holds altitude only .. 2 airspeed only"},
           {"pitch_damping", &P::pitch_damping, si("-"), 0.0, 20.0, "on the energy balance rate error"},
-          {"pitch_integral", &P::pitch_integral, si("1/s"), 0.0, 20.0, "integral of the energy balance error"},
+          {"pitch_integral", &P::pitch_integral, si("1/s"), 0.0, 20.0,
+           "integral of the energy balance error"},
           {"pitch_min_deg", &P::pitch_min_rad, units::kDeg, -60.0, 0.0, "FW_P_LIM_MIN"},
           {"pitch_max_deg", &P::pitch_max_rad, units::kDeg, 0.0, 60.0, "FW_P_LIM_MAX"},
           {"mass_kg", &P::mass_kg, si("kg"), 0.1, 1000.0, "vehicle mass (energy to force)"},
@@ -49,7 +54,9 @@ const ParamSet<TecsParams>& TecsParams::table() {
   return set;
 }
 
-void TecsParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void TecsParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 Tecs::Tecs(const TecsParams& p) : p_(p) { p_.validate(); }
 

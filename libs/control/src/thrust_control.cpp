@@ -20,19 +20,24 @@ const ParamSet<ThrustControlParams>& ThrustControlParams::table() {
       "Acceleration setpoint to a normalised thrust vector (1 = the static thrust of the four rotors) and an "
       "attitude.",
       {
-          {"hover_thrust", &P::hover_thrust, si("-"), 0.05, 0.9, "MPC_THR_HOVER: collective that holds the weight"},
+          {"hover_thrust", &P::hover_thrust, si("-"), 0.05, 0.9,
+           "MPC_THR_HOVER: collective that holds the weight"},
           {"thrust_min", &P::thrust_min, si("-"), 0.0, 1.0, "MPC_THR_MIN: lowest collective"},
           {"thrust_max", &P::thrust_max, si("-"), 0.0, 1.0, "MPC_THR_MAX: highest collective"},
-          {"tilt_max_deg", &P::tilt_max_rad, units::kDeg, 0.0, 85.0, "MPC_TILTMAX_AIR: largest tilt of the thrust"},
+          {"tilt_max_deg", &P::tilt_max_rad, units::kDeg, 0.0, 85.0,
+           "MPC_TILTMAX_AIR: largest tilt of the thrust"},
           {"xy_thrust_margin", &P::xy_thrust_margin, si("-"), 0.0, 0.5,
            "MPC_THR_XY_MARG: horizontal thrust kept even at vertical saturation"},
       },
       {},
-      {{"thrust_min", Relation::kAtMost, "hover_thrust"}, {"thrust_max", Relation::kAtLeast, "hover_thrust"}}};
+      {{"thrust_min", Relation::kAtMost, "hover_thrust"},
+       {"thrust_max", Relation::kAtLeast, "hover_thrust"}}};
   return set;
 }
 
-void ThrustControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void ThrustControlParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 ThrustControl::ThrustControl(const ThrustControlParams& p) : p_(p) { p_.validate(); }
 

@@ -13,7 +13,8 @@ const ParamSet<VelocityControlParams>& VelocityControlParams::table() {
   using units::si;
   static const ParamSet<P> set{
       "multicopter.velocity",
-      "Velocity loop: PID on the velocity error to an acceleration setpoint (D on the measured acceleration).",
+      "Velocity loop: PID on the velocity error to an acceleration setpoint (D on the measured "
+      "acceleration).",
       {
           {"xy_p", &P::xy_p, si("1/s"), 0.0, 20.0, "MPC_XY_VEL_P_ACC: horizontal P"},
           {"xy_i", &P::xy_i, si("1/s^2"), 0.0, 20.0, "MPC_XY_VEL_I_ACC: horizontal I"},
@@ -23,12 +24,15 @@ const ParamSet<VelocityControlParams>& VelocityControlParams::table() {
           {"z_d", &P::z_d, si("-"), 0.0, 5.0, "MPC_Z_VEL_D_ACC: vertical D"},
           {"derivative_cutoff_hz", &P::derivative_cutoff_hz, si("Hz"), 0.0, 100.0,
            "low-pass on the acceleration used by D"},
-          {"integral_max_mps2", &P::integral_max_mps2, si("m/s^2"), 0.0, 20.0, "limit of |integral| per axis"},
+          {"integral_max_mps2", &P::integral_max_mps2, si("m/s^2"), 0.0, 20.0,
+           "limit of |integral| per axis"},
       }};
   return set;
 }
 
-void VelocityControlParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void VelocityControlParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 VelocityControl::VelocityControl(const VelocityControlParams& p) : p_(p) { p_.validate(); }
 

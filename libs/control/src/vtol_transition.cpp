@@ -54,11 +54,15 @@ const ParamSet<VtolParams>& VtolParams::table() {
            "VT_ARSP_BLEND: airspeed where the wing starts taking over"},
           {"arsp_trans_mps", &P::arsp_trans_mps, si("m/s"), 0.0, 60.0, "VT_ARSP_TRANS: airspeed of phase 2"},
           {"trans_min_tm_s", &P::trans_min_tm_s, si("s"), 0.0, 60.0, "VT_TRANS_MIN_TM: shortest transition"},
-          {"f_tr_ol_tm_s", &P::f_tr_ol_tm_s, si("s"), 0.0, 60.0, "VT_F_TR_OL_TM: transition time without airspeed"},
-          {"trans_timeout_s", &P::trans_timeout_s, si("s"), 0.0, 120.0, "VT_TRANS_TIMEOUT: transition abandoned"},
+          {"f_tr_ol_tm_s", &P::f_tr_ol_tm_s, si("s"), 0.0, 60.0,
+           "VT_F_TR_OL_TM: transition time without airspeed"},
+          {"trans_timeout_s", &P::trans_timeout_s, si("s"), 0.0, 120.0,
+           "VT_TRANS_TIMEOUT: transition abandoned"},
           {"trans_p2_dur_s", &P::trans_p2_dur_s, si("s"), 0.0, 30.0, "VT_TRANS_P2_DUR: phase 2 tilt ramp"},
-          {"bt_tilt_dur_s", &P::bt_tilt_dur_s, si("s"), 0.0, 30.0, "VT_BT_TILT_DUR: back-transition tilt ramp"},
-          {"b_trans_dur_s", &P::b_trans_dur_s, si("s"), 0.1, 120.0, "VT_B_TRANS_DUR: longest back transition"},
+          {"bt_tilt_dur_s", &P::bt_tilt_dur_s, si("s"), 0.0, 30.0,
+           "VT_BT_TILT_DUR: back-transition tilt ramp"},
+          {"b_trans_dur_s", &P::b_trans_dur_s, si("s"), 0.1, 120.0,
+           "VT_B_TRANS_DUR: longest back transition"},
           {"b_trans_ramp_s", &P::b_trans_ramp_s, si("s"), 0.0, 30.0,
            "throttle to zero at the start of the back transition"},
           {"b_dec_mss", &P::b_dec_mss, si("m/s^2"), 0.1, 10.0, "VT_B_DEC_MSS: braking deceleration"},
@@ -79,7 +83,9 @@ const ParamSet<VtolParams>& VtolParams::table() {
   return set;
 }
 
-void VtolParams::validate() const { check_params(table(), *this, std::string(table().path)); }
+void VtolParams::validate() const {
+  check_params(table(), *this, std::string(table().path));
+}
 
 VtolStateMachine::VtolStateMachine(const VtolParams& p) : p_(p), last_tilt_cmd_(p.tilt_mc) { p_.validate(); }
 

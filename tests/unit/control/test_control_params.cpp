@@ -31,7 +31,9 @@ std::filesystem::path write_temp(const std::string& name, const std::string& tex
   return p;
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST(ControlParams, KpTwoGainsFileLoadsToTheValuesBeforeTheTables) {
   const ControlGains g = load_control_gains_file(kSource / "config/control/kp2_gains.yaml");
@@ -132,7 +134,8 @@ TEST(ControlParams, ASetBuiltInCodeIsCheckedByTheSameTableInTheKeysUnit) {
 }
 
 TEST(ControlParams, ABrokenRuleIsReportedAtTheLineOfItsKey) {
-  const auto p = write_temp("rule", "fixed_wing:\n  tecs:\n    airspeed_max_mps: 30\n    airspeed_trim_mps: 35\n");
+  const auto p =
+      write_temp("rule", "fixed_wing:\n  tecs:\n    airspeed_max_mps: 30\n    airspeed_trim_mps: 35\n");
   try {
     load_control_gains_file(p);
     FAIL() << "a trim airspeed above the maximum was accepted";
@@ -160,8 +163,10 @@ TEST(ControlParams, EveryKeyOfTheGainsFileHasOneRowAndEveryRowIsInTheFile) {
   document_params(ControlGains::table(), ControlGains{}, "", doc);
   std::set<std::string> rows;
   for (const auto& s : doc)
-    for (const auto& r : s.rows) EXPECT_TRUE(rows.insert(s.path + "." + r.key).second) << s.path << "." << r.key;
-  // Every row is restated in kp2_gains.yaml (the file loads with unknown keys rejected, so the converse holds).
+    for (const auto& r : s.rows)
+      EXPECT_TRUE(rows.insert(s.path + "." + r.key).second) << s.path << "." << r.key;
+  // Every row is restated in kp2_gains.yaml (the file loads with unknown keys rejected, so the converse
+  // holds).
   const auto file = config::Document::load_file(kSource / "config/control/kp2_gains.yaml");
   for (const auto& key : rows) {
     // A chain, not an assigned Node: assigning a YAML::Node overwrites the node it refers to.

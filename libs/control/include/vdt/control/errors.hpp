@@ -10,7 +10,8 @@ class ControlParameterError : public std::invalid_argument {
  public:
   ControlParameterError(const std::string& parameter, double value, const std::string& reason);
   // `value` in `unit`, the unit the parameter's key is written in ("deg/s" for a *_deg_s key).
-  ControlParameterError(const std::string& parameter, double value, std::string_view unit, const std::string& reason);
+  ControlParameterError(const std::string& parameter, double value, std::string_view unit,
+                        const std::string& reason);
   const std::string& parameter() const { return parameter_; }
   double value() const { return value_; }
 

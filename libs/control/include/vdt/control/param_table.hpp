@@ -38,7 +38,9 @@ namespace units {
 inline constexpr Unit kDeg{"deg", "rad", std::numbers::pi, 180.0};
 inline constexpr Unit kDegPerS{"deg/s", "rad/s", std::numbers::pi, 180.0};
 // A unit that is the same in the file and in the struct (SI, or "-" for a pure number).
-constexpr Unit si(std::string_view u) { return Unit{u, u, 1.0, 1.0}; }
+constexpr Unit si(std::string_view u) {
+  return Unit{u, u, 1.0, 1.0};
+}
 }  // namespace units
 
 // A number (or a roll/pitch/yaw triple, each element within the bounds).
@@ -134,7 +136,8 @@ double read_number(const config::Node& n, const Unit& u, double min, double max)
 void check_number(const std::string& path, double internal, const Unit& u, double min, double max);
 // "must be at least fixed_wing.tecs.airspeed_min_mps (15 m/s)": values in the file's unit.
 std::string order_reason(const Order& o, const Unit& u, const std::string& other_path, double other_internal);
-[[noreturn]] void order_violated(const std::string& path, double internal, const Unit& u, const std::string& reason);
+[[noreturn]] void order_violated(const std::string& path, double internal, const Unit& u,
+                                 const std::string& reason);
 [[noreturn]] void bad_choice(const std::string& path, const std::vector<std::string_view>& words);
 std::string rule_text(const Order& o, const Unit& u);
 }  // namespace param_detail
@@ -281,8 +284,7 @@ void document_params(const ParamSet<P>& set, const P& defaults, const std::strin
 // A nested set held in member `m`, described by the table `table()`.
 template <class P, class S>
 Section<P> section(std::string_view key, S P::*m, const ParamSet<S>& (*table)()) {
-  return Section<P>{key,
-                    [m, table](const config::Node& n, P& v) { load_params(table(), n, v.*m); },
+  return Section<P>{key, [m, table](const config::Node& n, P& v) { load_params(table(), n, v.*m); },
                     [m, table](const P& v, const std::string& path) { check_params(table(), v.*m, path); },
                     [m, table](const P& v, const std::string& path, ParamDoc& out) {
                       document_params(table(), v.*m, path, out);

@@ -6,9 +6,11 @@
 // LinkStatus at a fixed rate and on change, Events).
 //
 // Threads: a stream thread ticks every bridge at the stream rate against absolute steady-clock deadlines
-// (sleep_until t0 + k * period, so the period never drifts), a receive thread waits on every socket, and the
-// DDS listener threads hand in twin states and commands. Each bridge has its own mutex; bus writes happen
-// after it is released.
+// (start + tick_phase + k * period on the bridges' shared slot grid, so the period never drifts), a receive
+// thread waits on every socket, and the DDS listener threads hand in twin states and commands. With
+// setpoint_trigger twin_arrival the listener only leaves the newest twin sample for the stream thread (and
+// wakes it when one falls due); the stream thread hands it to the bridge, which sends the setpoint at once.
+// Each bridge has its own mutex; bus writes happen after it is released.
 
 #include <atomic>
 #include <functional>

@@ -147,10 +147,17 @@ void Bridge::set_state(EngagementState s, const Instant&, BridgeOutput& out, con
   out.event(sev, "engagement." + to_string(s), to_string(from) + " -> " + to_string(s) + (why.empty() ? "" : ": " + why));
 }
 
-void Bridge::on_twin_state(const TwinSample& twin, const Instant& now, BridgeOutput& out) {
-  if (twin_ && twin.stamp_ns < twin_->stamp_ns) return;  // an older sample (another writer, or reordered)
+bool Bridge::store_twin(const TwinSample& twin, const Instant& now) {
+  if (twin_ && twin.stamp_ns < twin_->stamp_ns) return false;  // an older sample (another writer, or reordered)
   twin_ = twin;
   twin_received_ = now.steady;
+  return true;
+}
+
+void Bridge::note_twin_state(const TwinSample& twin, const Instant& now) { (void)store_twin(twin, now); }
+
+void Bridge::on_twin_state(const TwinSample& twin, const Instant& now, BridgeOutput& out) {
+  if (!store_twin(twin, now)) return;
   if (config_.setpoint_trigger != SetpointTrigger::twin_arrival || !streaming_state()) return;
   if (now.steady < slot_due_ - period_ / 2) return;  // the next slot's window has not opened yet
   serve_slot(now, out);

@@ -83,6 +83,7 @@ struct Gateway::Impl {
     Steady::time_point next_status{};
     // twin_arrival, guarded by Impl::arrivals_mutex: the newest sample not yet handed to the bridge.
     std::optional<d2p::TwinSample> arrived;
+    bool arrived_due = false;  // it arrived inside its slot's window (else it is the newest state, never sent)
     // twin_arrival: the bridge's arrival_window_opens() (steady ns; max: none), for the listener to tell
     // whether a sample is due without taking the bridge's lock.
     std::atomic<std::int64_t> window_opens_ns{std::numeric_limits<std::int64_t>::max()};
@@ -185,6 +186,7 @@ struct Gateway::Impl {
         std::lock_guard lock(arrivals_mutex);
         if (!it->second->arrived) arrivals.push_back(it->second);
         it->second->arrived = t;  // a newer sample replaces one not yet handed over: the bridge wants the newest
+        it->second->arrived_due = due;
         due_arrival = due_arrival || due;
       }
       if (due) arrivals_cv.notify_one();
@@ -290,19 +292,32 @@ struct Gateway::Impl {
 
   // Every arrived twin sample to its bridge (which sends the ones that fall due).
   void hand_over() {
-    std::vector<std::pair<Channel*, d2p::TwinSample>> batch;
+    struct Arrived {
+      Channel* channel;
+      d2p::TwinSample sample;
+      bool due;
+    };
+    std::vector<Arrived> batch;
     {
       std::lock_guard lock(arrivals_mutex);
       for (Channel* c : arrivals) {
-        batch.emplace_back(c, *c->arrived);
+        batch.push_back({c, *c->arrived, c->arrived_due});
         c->arrived.reset();
       }
       arrivals.clear();
     }
     std::vector<Output> outs;
     outs.reserve(batch.size());
-    for (const auto& [c, t] : batch) {
-      outs.push_back(run_locked(*c, [&](d2p::Bridge& b, Output& out) { b.on_twin_state(t, clock_now(), out); }));
+    for (const auto& a : batch) {
+      // A sample that came before its slot's window opened is not the one that falls due, even if the window
+      // has opened by now: sending it would send a state older than the next sample will be.
+      outs.push_back(run_locked(*a.channel, [&](d2p::Bridge& b, Output& out) {
+        if (a.due) {
+          b.on_twin_state(a.sample, clock_now(), out);
+        } else {
+          b.note_twin_state(a.sample, clock_now());
+        }
+      }));
     }
     for (auto& o : outs) o.publish();
   }

@@ -1,8 +1,9 @@
 // When the bridge sends a setpoint (SetpointTrigger), on a fake clock with a 100 Hz twin and a 30 Hz stream,
 // the tick at the phase the gateway uses: with twin_arrival every slot is served once, by the twin sample that
 // falls due (carrying a state as old as its bus delay), the mean rate stays 30 Hz, a late, missing or bursty
-// twin is covered by the timer fallback, a stalled process skips slots instead of bursting; the timer trigger
-// on the same input sends states up to a twin period old.
+// twin is covered by the timer fallback, a stalled process skips slots instead of bursting, a sample handed
+// over late (note_twin_state) is never sent on arrival but feeds the fallback; the timer trigger on the same
+// input sends states up to a twin period old.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -230,4 +231,33 @@ TEST(D2pSetpointTrigger, NothingIsSentOnArrivalBeforeTheEngagementStreams) {
   EXPECT_TRUE(out.frames.empty()) << "disengaged: a twin sample alone sends nothing";
   EXPECT_FALSE(bridge.arrival_window_opens().has_value());
   EXPECT_EQ(bridge.engagement(), EngagementState::disengaged);
+}
+
+TEST(D2pSetpointTrigger, ANotedStateIsNeverSentOnArrivalButFeedsTheFallback) {
+  // The gateway hands a sample over late when it arrived before its slot's window opened: note_twin_state.
+  Sim sim(SetpointTrigger::twin_arrival, [](long i) -> std::optional<nanoseconds> {
+    if (i >= 600) return std::nullopt;  // the twin goes quiet at 6 s; the test feeds it by hand below
+    return kBusDelay;
+  });
+  sim.run(6s);
+  ASSERT_EQ(sim.bridge->engagement(), EngagementState::engaged);
+  const auto opens = sim.bridge->arrival_window_opens();
+  ASSERT_TRUE(opens.has_value());
+  const std::size_t before = sim.out.setpoints.size();
+  // Inside the open window, a noted sample sends nothing...
+  const d2p::Instant at{*opens + 1ms, sim.t0.wall_ns + (*opens + 1ms - sim.t0.steady).count()};
+  d2p::TwinSample t;
+  t.stamp_ns = at.wall_ns - 2'000'000;
+  t.velocity_ned_mps = {0.0, 1.0, 0.0};
+  sim.out.now = at;
+  sim.bridge->note_twin_state(t, at);
+  EXPECT_EQ(sim.out.setpoints.size(), before);
+  // ...and the slot's fallback (the tick at due + grace) sends it as the newest state.
+  const auto due = *opens + sim.period / 2;
+  const d2p::Instant tick{due + sim.bridge->tick_phase(), sim.t0.wall_ns + (due + sim.bridge->tick_phase() - sim.t0.steady).count()};
+  sim.out.now = tick;
+  sim.bridge->tick(tick, sim.out);
+  ASSERT_EQ(sim.out.setpoints.size(), before + 1);
+  EXPECT_EQ(sim.out.setpoints.back().sp.twin_stamp_ns, t.stamp_ns);
+  EXPECT_EQ(sim.bridge->report(tick).setpoints_by_fallback, 1u);
 }

@@ -123,6 +123,10 @@ class Bridge {
   // A twin state from the bus. With SetpointTrigger::twin_arrival, the sample that falls due is sent to the
   // aircraft from within this call.
   void on_twin_state(const TwinSample& twin, const Instant& now, BridgeOutput& out);
+  // A twin state that is never sent on arrival: one that arrived before its slot's window opened and is
+  // handed over later (the gateway's listener tells). It still counts as the newest state for the checks and
+  // for the timer fallback.
+  void note_twin_state(const TwinSample& twin, const Instant& now);
   // The twin's health changed; an unhealthy twin stops the flow at once (not at the next tick).
   void on_twin_health(bool healthy, const std::string& detail, const Instant& now, BridgeOutput& out);
   void on_request(EngagementRequest request, const Instant& now, BridgeOutput& out);
@@ -158,6 +162,7 @@ class Bridge {
   void command_arm(const Instant& now, BridgeOutput& out);
   void flush_commands(const Instant& now, BridgeOutput& out);
   bool stream_setpoint(const Instant& now, BridgeOutput& out);  // true when a setpoint went out
+  bool store_twin(const TwinSample& twin, const Instant& now);  // false for an older sample
   void align_slot(const Instant& now);
   // twin_arrival: one attempt for the current slot (sent, withheld or a safety stop), then the next slot.
   void serve_slot(const Instant& now, BridgeOutput& out);

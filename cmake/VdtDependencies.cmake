@@ -32,8 +32,11 @@ pkg_check_modules(ZSTD QUIET IMPORTED_TARGET libzstd)
 vdt_require(ZSTD_FOUND "zstd" libzstd-dev)
 pkg_check_modules(LZ4 QUIET IMPORTED_TARGET liblz4)
 vdt_require(LZ4_FOUND "lz4" liblz4-dev)
-pkg_check_modules(SQLITE3 QUIET IMPORTED_TARGET sqlite3)
-vdt_require(SQLITE3_FOUND "SQLite 3" libsqlite3-dev)
+# SQLite only for `vdt export --sqlite` (services/vdt) and its test: a domain-libraries build does not need it.
+if(VDT_WITH_BUS)
+  pkg_check_modules(SQLITE3 QUIET IMPORTED_TARGET sqlite3)
+  vdt_require(SQLITE3_FOUND "SQLite 3" libsqlite3-dev)
+endif()
 
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 vdt_require(OpenCV_FOUND "OpenCV" libopencv-dev)

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
-"""Markdown comparison of the refinement loop's two rounds (deploy/aerodb-refinement.sh): the held-out RMSE of
-each base coefficient on the test cases, for EHK and CFD alone, before and after the advised cases were added.
+"""Markdown comparison of the refinement loop's two rounds (deploy/aerodb-refinement.sh): the error of each base
+coefficient on the test cases (the held-out cases of round 2, which round 1 held out too), for EHK and CFD alone,
+before and after the advised cases were added. Round 1 also held out the advised cases (it had not seen them);
+they are left out of the comparison, matched by site.
 Usage: aerodb-refinement-compare.py FIRST_ADVICE ROUND1_DIR ROUND2_DIR"""
 import json
 import math
@@ -17,11 +19,24 @@ def load(path):
 
 def base_tables(report_dir):
     report = load(Path(report_dir) / "report.json")
-    return report, {t["table"]: t for t in report["tables"] if t["table"].endswith("_0")}
+    return report, {t["table"][:-2]: t for t in report["tables"] if t["table"].endswith("_0")}
+
+
+def by_site(table):
+    """site (alpha, beta deg, rounded to 0.01) -> held-out point"""
+    return {tuple(round(math.degrees(v), 2) for v in p["x"]): p for p in table.get("holdout_points", [])}
+
+
+def rmse(errors):
+    return math.sqrt(sum(e * e for e in errors) / len(errors)) if errors else None
 
 
 def fmt(x):
     return "-" if x is None else f"{x:.4f}"
+
+
+def change(x, y):
+    return "-" if x in (None, 0) or y is None else f"{100 * (y - x) / x:+.0f} %"
 
 
 def main():
@@ -30,70 +45,63 @@ def main():
     first_advice, r1_dir, r2_dir = sys.argv[1:]
     r1, t1 = base_tables(r1_dir)
     r2, t2 = base_tables(r2_dir)
-    advice_then = [c["case_id"] for c in load(first_advice)["cases"]]
+    advice_then = load(first_advice)["cases"]
     advice_now = [c["case_id"] for c in load(Path(r1_dir) / "cfd_advice.json")["cases"]]
+    advised = [(c["alpha_deg"], c["beta_deg"]) for c in advice_then]
+    coefficients = [c for c in t1 if c in t2]
+    test_sites = sorted(by_site(next(iter(t2.values()))))
     print("# The refinement loop, run once: held-out error before and after the advised CFD cases\n")
     print(f"Round 1 trained on {next(iter(t1.values()))['high_samples']} CFD cases, round 2 on "
           f"{next(iter(t2.values()))['high_samples']} (round 1's and the advised ones). Both are tested on the same "
-          f"{next(iter(t2.values()))['holdout_samples']} held-out cases of the Latin hypercube, which neither trained on.\n")
-    print("Advised by round 1: " + ", ".join(f"`{c}`" for c in advice_then) + ".")
-    if advice_now != advice_then:
+          f"{len(test_sites)} cases of the Latin hypercube, which neither trained on.\n")
+    print("Advised by round 1: " + ", ".join(f"`{c['case_id']}`" for c in advice_then) + ".")
+    if advice_now != [c["case_id"] for c in advice_then]:
         print("\n**Round 1 retrained on the same cases advised differently now:** " + ", ".join(advice_now) + ".")
-    print("\n| coefficient | held-out RMSE EHK round 1 | round 2 | change | CFD alone round 1 | round 2 | change | LOO EHK round 1 | round 2 |")
+
+    def errors(tables, coefficient, sites, key):
+        points = by_site(tables[coefficient])
+        missing = [s for s in sites if s not in points]
+        if missing:
+            sys.exit(f"aerodb-refinement-compare: {coefficient}: no held-out point at {missing}")
+        return [points[s][key] - points[s]["hf"] for s in sites if points[s][key] is not None]
+
+    print("\nRMSE on the test cases:\n")
+    print("| coefficient | EHK round 1 | EHK round 2 | change | CFD alone round 1 | CFD alone round 2 | change | LOO EHK round 1 | LOO EHK round 2 |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for name in t1:
-        a, b = t1[name], t2.get(name)
-        if b is None:
-            continue
+    for c in coefficients:
+        e1, e2 = rmse(errors(t1, c, test_sites, "fused")), rmse(errors(t2, c, test_sites, "fused"))
+        h1, h2 = rmse(errors(t1, c, test_sites, "hf_alone")), rmse(errors(t2, c, test_sites, "hf_alone"))
+        print(f"| {c} | {fmt(e1)} | {fmt(e2)} | {change(e1, e2)} | {fmt(h1)} | {fmt(h2)} | {change(h1, h2)} | "
+              f"{fmt(t1[c]['loo_rmse'])} | {fmt(t2[c]['loo_rmse'])} |")
 
-        def change(x, y):
-            return "-" if x in (None, 0) or y is None else f"{100 * (y - x) / x:+.0f} %"
-
-        print(f"| {name[:-2]} | {fmt(a['holdout_rmse'])} | {fmt(b['holdout_rmse'])} | "
-              f"{change(a['holdout_rmse'], b['holdout_rmse'])} | {fmt(a['holdout_high_only_rmse'])} | "
-              f"{fmt(b['holdout_high_only_rmse'])} | {change(a['holdout_high_only_rmse'], b['holdout_high_only_rmse'])} | "
-              f"{fmt(a['loo_rmse'])} | {fmt(b['loo_rmse'])} |")
-    # Per test case: where it is, how close the advice came to it, and each coefficient's error in both rounds.
-    advised = [(c["alpha_deg"], c["beta_deg"]) for c in load(first_advice)["cases"]]
-    points = {}
-    for name in t1:
-        if name not in t2:
-            continue
-        for p1, p2 in zip(t1[name].get("holdout_points", []), t2[name].get("holdout_points", [])):
-            site = tuple(round(math.degrees(v), 2) for v in p1["x"])
-            points.setdefault(site, {})[name[:-2]] = (p1["hf"], p1["fused"] - p1["hf"], p2["fused"] - p2["hf"])
-    if points:
-        coefficients = list(next(iter(points.values())).keys())
-        print("\nEach held-out case: distance to the nearest advised site, and the error of EHK (round 1 -> round 2):\n")
-        print("| case (alpha, beta deg) | nearest advised (deg) | " + " | ".join(coefficients) + " |")
-        print("|---|---|" + "---|" * len(coefficients))
-        for site, errs in sorted(points.items()):
-            near = min(math.dist(site, a) for a in advised)
-            cells = [f"{errs[c][1]:+.4f} -> {errs[c][2]:+.4f}" if c in errs else "-" for c in coefficients]
-            print(f"| {site[0]:.2f}, {site[1]:.2f} | {near:.1f} | " + " | ".join(cells) + " |")
-        far = [s for s in points if min(math.dist(s, a) for a in advised) > 2.0]
-        if len(far) < len(points):
-            print(f"\nOver the {len(far)} held-out cases more than 2 deg from every advised site (RMSE, round 1 -> round 2):\n")
-            print("| coefficient | EHK round 1 | EHK round 2 |")
-            print("|---|---|---|")
-            for c in coefficients:
-                e1 = [points[s][c][1] for s in far if c in points[s]]
-                e2 = [points[s][c][2] for s in far if c in points[s]]
-                if e1:
-                    r = lambda e: math.sqrt(sum(x * x for x in e) / len(e))
-                    print(f"| {c} | {r(e1):.4f} | {r(e2):.4f} |")
+    print("\nEach test case: distance to the nearest advised site, and the error of EHK (round 1 -> round 2):\n")
+    print("| case (alpha, beta deg) | nearest advised (deg) | " + " | ".join(coefficients) + " |")
+    print("|---|---|" + "---|" * len(coefficients))
+    for s in test_sites:
+        near = min(math.dist(s, a) for a in advised)
+        cells = []
+        for c in coefficients:
+            p1, p2 = by_site(t1[c])[s], by_site(t2[c])[s]
+            cells.append(f"{p1['fused'] - p1['hf']:+.4f} -> {p2['fused'] - p2['hf']:+.4f}")
+        print(f"| {s[0]:.2f}, {s[1]:.2f} | {near:.1f} | " + " | ".join(cells) + " |")
+    far = [s for s in test_sites if min(math.dist(s, a) for a in advised) > 2.0]
+    if 0 < len(far) < len(test_sites):
+        print(f"\nOn the {len(far)} test cases more than 2 deg from every advised site (RMSE, round 1 -> round 2): " +
+              ", ".join(f"{c} {fmt(rmse(errors(t1, c, far, 'fused')))} -> {fmt(rmse(errors(t2, c, far, 'fused')))}"
+                        for c in coefficients) + ".")
 
     sources = []
     for t in t2.values():
         for e in t["holdout_low_alone"]:
             if e["source"] not in sources:
                 sources.append(e["source"])
-    print("\nRound 2 on the held-out cases beside each source alone (RMSE):\n")
+    print("\nRound 2 on the test cases beside each source alone (RMSE):\n")
     print("| coefficient | EHK | CFD alone | " + " | ".join(f"{s} alone" for s in sources) + " |")
     print("|---|---|---|" + "---|" * len(sources))
-    for name, t in t2.items():
+    for c in coefficients:
+        t = t2[c]
         alone = {e["source"]: e["rmse"] for e in t["holdout_low_alone"]}
-        print(f"| {name[:-2]} | {fmt(t['holdout_rmse'])} | {fmt(t['holdout_high_only_rmse'])} | "
+        print(f"| {c} | {fmt(t['holdout_rmse'])} | {fmt(t['holdout_high_only_rmse'])} | "
               + " | ".join(fmt(alone.get(s)) for s in sources) + " |")
     print(f"\nCommands: `{r1['command']}`; `{r2['command']}`.")
 

@@ -10,7 +10,7 @@ d2p_gateway:
         sysid: 1                       # the aircraft's MAV_SYS_ID / MAV_COMP_ID
         compid: 1
   gateway:                             # our MAVLink identity: a GCS (HEARTBEAT type 6, autopilot 8, at 1 Hz)
-    sysid: 255
+    sysid: 245                         # not 255: QGroundControl's default, so both can share a router
     compid: 190
   stream_rate_hz: 30                   # the seed's D2P rate; PX4 needs >= 2 Hz
   setpoint_trigger: twin_arrival       # twin_arrival: each stream slot's setpoint leaves on the arrival of the twin

@@ -313,7 +313,7 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
     EXPECT_GE(streamed, 28) << "about 1 s of setpoints at 30 Hz before DO_SET_MODE";
     const auto c = mav::decode<mav::CommandLong>(log[static_cast<std::size_t>(mode)].frame);
     EXPECT_EQ(mav::px4_mode_from_command(*c), mav::px4_mode::offboard);
-    EXPECT_EQ(log[static_cast<std::size_t>(mode)].frame.sysid(), 255);
+    EXPECT_EQ(log[static_cast<std::size_t>(mode)].frame.sysid(), 245);
     EXPECT_EQ(log[static_cast<std::size_t>(mode)].frame.compid(), 190);
     const auto hbs = px4.received<mav::Heartbeat>();
     ASSERT_FALSE(hbs.empty());

@@ -81,7 +81,7 @@ class FakeAircraft {
     for (; cursor < sent.size(); ++cursor) {
       const Received& r = sent[cursor];
       log.push_back(r);
-      if (auto c = mav::decode<mav::CommandLong>(r.frame)) answer(*c);
+      if (auto c = mav::decode<mav::CommandLong>(r.frame)) answer(*c, r.frame.sysid(), r.frame.compid());
       if (auto ts = mav::decode<mav::Timesync>(r.frame); ts && ts->tc1 == 0 && answer_timesync) {
         mav::Timesync a;
         a.tc1 = 123456789;
@@ -135,12 +135,13 @@ class FakeAircraft {
   std::vector<mav::CommandLong> commands;
 
  private:
-  void answer(const mav::CommandLong& c) {
+  // As PX4: the acknowledgement goes to the system and component that sent the command.
+  void answer(const mav::CommandLong& c, std::uint8_t from_system, std::uint8_t from_component) {
     commands.push_back(c);
     mav::CommandAck ack;
     ack.command = c.command;
-    ack.target_system = 255;
-    ack.target_component = 190;
+    ack.target_system = from_system;
+    ack.target_component = from_component;
     if (c.command == mav::MavCmd::do_set_mode) {
       if (drop_mode_commands > 0) {
         --drop_mode_commands;

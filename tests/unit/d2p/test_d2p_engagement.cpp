@@ -408,7 +408,7 @@ TEST_P(D2pEngagement, GcsHeartbeatAndTimesyncAtOneHertz) {
   ASSERT_LE(hbs.size(), 4u);
   EXPECT_EQ(hbs[0].first.type, mav::MavType::gcs);
   EXPECT_EQ(hbs[0].first.autopilot, mav::MavAutopilot::invalid);
-  EXPECT_EQ(rig.ac.log[0].frame.sysid(), 255);
+  EXPECT_EQ(rig.ac.log[0].frame.sysid(), 245);
   EXPECT_EQ(rig.ac.log[0].frame.compid(), 190);
   const auto r = rig.bridge->report(rig.now);
   EXPECT_GE(r.round_trip_time_s, 0.0) << "the fake aircraft answers TIMESYNC at once";

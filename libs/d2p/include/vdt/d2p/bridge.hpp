@@ -53,7 +53,7 @@ std::string to_string(SetpointTrigger t);
 
 struct BridgeConfig {
   std::string vehicle_id = "kp2-1";
-  std::uint8_t own_system = 255;  // the gateway's MAVLink identity (a GCS)
+  std::uint8_t own_system = 245;  // the gateway's MAVLink identity (a GCS; not QGroundControl's 255)
   std::uint8_t own_component = 190;
   std::uint8_t aircraft_system = 1;
   std::uint8_t aircraft_component = 1;

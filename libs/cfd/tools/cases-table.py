@@ -27,16 +27,14 @@ def main():
             origin = "advised"
         else:
             origin = "other"
-        spread = j["convergence"]["stats"]["CL"]
-        spread = spread.get("range", spread.get("max_minus_min")) if isinstance(spread, dict) else None
+        spread = j["convergence"]["stats"]["CL"]["max_minus_min"]
         c = j["coefficients"]
         rows.append((plan.get(cid, 100), j["alpha_deg"], j["beta_deg"], origin, j["status"], spread, j["wall_time_s"], c))
     rows.sort(key=lambda r: (r[0], r[1], r[2]))
     print("| alpha, beta (deg) | why | status | CL spread over the window | wall (s) | CL | CD | Cm | CY | Cl | Cn |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for _, a, b, origin, status, spread, wall, c in rows:
-        sp = "-" if spread is None else f"{spread:.1e}"
-        print(f"| {a:.2f}, {b:.2f} | {origin} | {status} | {sp} | {wall:.0f} | {c['CL']:.4f} | {c['CD']:.4f} | "
+        print(f"| {a:.2f}, {b:.2f} | {origin} | {status} | {spread:.1e} | {wall:.0f} | {c['CL']:.4f} | {c['CD']:.4f} | "
               f"{c['Cm']:.4f} | {c['CY']:.4f} | {c['Cl']:.4f} | {c['Cn']:.4f} |")
 
 

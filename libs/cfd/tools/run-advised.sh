@@ -26,6 +26,8 @@ for i, c in enumerate(doc.get("cases", [])):
     print(c["case_id"] + "\t" + cmd)
 EOF
 ) || exit 65
+# The advice names the binary relative to the repository; KP2_CFD points elsewhere (another build folder).
+bin=${KP2_CFD:-build/bin/kp2-cfd}
 echo "=== run-advised.sh start $(date -u +%FT%TZ) pid $$ advice $advice"
 while IFS=$'\t' read -r id cmd; do
   [ -n "$id" ] || continue
@@ -34,8 +36,6 @@ while IFS=$'\t' read -r id cmd; do
     continue
   fi
   echo "[$(date -u +%FT%TZ)] advised: $id"
-  # The advice names the binary relative to the repository; KP2_CFD points elsewhere (another build folder).
-  bin=${KP2_CFD:-build/bin/kp2-cfd}
   read -r -a argv <<< "${cmd#build/bin/kp2-cfd }"
   "$bin" "${argv[@]}" --timeout "$TIMEOUT"
 done <<< "$cases"

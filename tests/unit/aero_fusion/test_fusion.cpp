@@ -98,10 +98,10 @@ std::string spec_text(const std::string& extra = "") {
 
 void expect_spec_error(const std::string& text, const std::string& key_part, const std::string& reason_part) {
   try {
-    (void)parse_spec(text, "/tmp/spec.yaml");
+    (void)parse_spec(text, "specs/spec.yaml");
     FAIL() << "accepted a spec that should fail with '" << reason_part << "'";
   } catch (const config::ConfigError& e) {
-    EXPECT_EQ(e.file(), "/tmp/spec.yaml");
+    EXPECT_EQ(e.file(), "specs/spec.yaml");
     EXPECT_GT(e.line(), 0) << e.what();
     EXPECT_NE(e.key().find(key_part), std::string::npos) << e.what();
     EXPECT_NE(e.reason().find(reason_part), std::string::npos) << e.what();
@@ -115,10 +115,10 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 }
 
 TEST(TrainingSpec, ReadsAGoodSpecAndNamesFileLineAndKeyOfEveryBadOne) {
-  const auto s = parse_spec(spec_text(), "/tmp/spec.yaml");
+  const auto s = parse_spec(spec_text(), "specs/spec.yaml");
   EXPECT_EQ(s.database_id, "test-ehk");
   EXPECT_EQ(s.groups.size(), 2u);
-  EXPECT_EQ(s.dataset("lf").file, fs::path("/tmp/lf.csv"));
+  EXPECT_EQ(s.dataset("lf").file, fs::path("specs/lf.csv"));
   EXPECT_NEAR(s.domain.alpha_max_rad, 30 * kDeg, 1e-12);
   EXPECT_EQ(s.starts, 3);
   EXPECT_EQ(s.sha256.size(), 64u);
@@ -137,10 +137,10 @@ TEST(TrainingSpec, ReadsAGoodSpecAndNamesFileLineAndKeyOfEveryBadOne) {
                     "unknown quality 'bogus'");
   expect_spec_error(replace(good, "starts: 3", "starts: 0"), "starts", "");
   try {
-    (void)parse_spec(good + "  colour: blue\n", "/tmp/spec.yaml");
+    (void)parse_spec(good + "  colour: blue\n", "specs/spec.yaml");
     ADD_FAILURE() << "an unknown key was accepted";
   } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/tmp/spec.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("specs/spec.yaml"), std::string::npos) << e.what();
     EXPECT_NE(e.reason().find("training.colour (line 14)"), std::string::npos) << e.what();
   }
   expect_spec_error(replace(good, "  database: {id: test-ehk, version: 0.1.0}\n", ""), "training", "missing required key 'database'");

@@ -15,6 +15,16 @@ std::string where(const std::string& file, int line, int column) {
   return s;
 }
 
+// A mapping's key as text. YAML allows a list or a mapping as a key ("{[3, 0, 0]: 1}"); no configuration of
+// ours has one, and yaml-cpp would throw its own BadConversion for it, so it is refused here, at its place.
+std::string key_text(const YAML::Node& key, const std::string& source, const std::string& parent) {
+  if (key.IsScalar()) return key.Scalar();
+  const auto mark = key.Mark();
+  const bool known = mark.line >= 0;
+  throw ConfigError(source, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, parent,
+                    "a key must be a plain word, not a list or a mapping");
+}
+
 std::string join(const std::vector<std::string>& words) {
   std::string s;
   for (const auto& w : words) s += (s.empty() ? "" : ", ") + w;
@@ -65,7 +75,7 @@ std::optional<Node> Node::find(std::string_view key) const {
   if (!node_.IsMap()) fail("expected a mapping with key '" + std::string(key) + "'");
   // Iterate instead of operator[]: operator[] on a const node can't insert, but iteration keeps the marks.
   for (const auto& kv : node_) {
-    if (kv.first.as<std::string>() == key) {
+    if (key_text(kv.first, state_->source, path_) == key) {
       state_->used.insert(child_path(key));
       return Node(kv.second, child_path(key), state_);
     }
@@ -204,7 +214,7 @@ std::vector<Node> Node::elements() const {
 std::vector<std::string> Node::keys() const {
   if (!node_.IsMap()) fail("expected a mapping");
   std::vector<std::string> out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) out.push_back(key_text(kv.first, state_->source, path_));
   return out;
 }
 
@@ -243,7 +253,7 @@ void collect_unknown(const YAML::Node& node, const std::string& path, const Docu
   if (state.accepted_subtrees.count(path)) return;
   if (node.IsMap()) {
     for (const auto& kv : node) {
-      std::string key = kv.first.as<std::string>();
+      std::string key = key_text(kv.first, state.source, path);
       std::string p = path.empty() ? key : path + "." + key;
       if (!state.used.count(p)) {
         out.push_back(p + " (line " + std::to_string(kv.first.Mark().line + 1) + ")");

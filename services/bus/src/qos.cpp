@@ -4,6 +4,9 @@ namespace vdt::bus {
 namespace dds = eprosima::fastdds::dds;
 namespace {
 
+// 0 s + 100 ms; Duration_t's nanosec must stay below 1e9 (a larger one makes the writer spin).
+const eprosima::fastrtps::Duration_t kHeartbeatPeriod{0, 100000000U};
+
 template <class Qos>
 void apply_common(Qos& qos, const QosSpec& spec, bool keyed) {
   qos.reliability().kind =
@@ -34,6 +37,10 @@ dds::DataWriterQos writer_qos(const QosSpec& spec, bool keyed) {
   apply_common(qos, spec, keyed);
   // Synchronous publication keeps latency low on this host; large samples would need asynchronous mode.
   qos.publish_mode().kind = spec.large_samples ? dds::ASYNCHRONOUS_PUBLISH_MODE : dds::SYNCHRONOUS_PUBLISH_MODE;
+  // Every reliable writer announces what it holds (RTPS HEARTBEAT, which is when a reader asks for what it
+  // missed) every 100 ms instead of Fast DDS's 3 s: on a lossy link a lost command otherwise waits up to 3 s,
+  // or is gone from the keep-last history before anyone asks (docs/DEPLOYMENT.md "QoS under loss").
+  if (spec.reliability == Reliability::Reliable) qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   return qos;
 }
 

@@ -58,6 +58,23 @@ TEST(Config, WrongTypeNamesKeyLineAndValue) {
   EXPECT_NE(std::string(e.what()).find("v.yaml:2:"), std::string::npos);
 }
 
+// YAML allows a list or a mapping as a key; ours never has one. Found by the scenario-file fuzz corpus:
+// "{kind: takeoff,[3, 0, 0], duration_s: 8}" made yaml-cpp's BadConversion escape instead of a ConfigError.
+TEST(Config, AKeyThatIsAListOrAMappingIsRefusedAtItsPlace) {
+  auto doc = Document::parse("steps:\n  - {kind: takeoff,[3, 0, 0], duration_s: 8}\n", "s.yaml");
+  const auto step = doc.root().child("steps").elements().at(0);
+  auto e = error_of([&] { (void)step.get<double>("duration_s"); });  // looked up past the list key
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(e.reason().find("a key must be a plain word"), std::string::npos) << e.what();
+  auto keys = error_of([&] { (void)step.keys(); });
+  EXPECT_EQ(keys.line(), 2);
+  auto nested = Document::parse("a:\n  {x: 1}: 2\n", "n.yaml");
+  (void)nested.root().find("a");  // read, so the check of unknown keys looks inside it
+  auto unknown = error_of([&] { nested.reject_unknown_keys(); });
+  EXPECT_EQ(unknown.line(), 2);
+  EXPECT_NE(unknown.reason().find("a key must be a plain word"), std::string::npos) << unknown.what();
+}
+
 TEST(Config, RejectsNonFiniteAndTrailingGarbage) {
   auto doc = Document::parse("a: .nan\nb: 12abc\nc: 1.5\n", "v.yaml");
   EXPECT_THROW(doc.root().get<double>("a"), ConfigError);

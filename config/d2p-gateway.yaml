@@ -36,6 +36,10 @@ d2p_gateway:
   auto_engage: false                   # true: engage once as soon as twin and aircraft are ready
   disengage_action: hold               # hold | land: what the aircraft is told when the gateway stops while engaged
   land_with_twin: true                 # the engaged twin touched down: hand the aircraft to AUTO.LAND (touchdown, disarm)
+  lead:                                # send the twin's state this far ahead (docs/D2P_GATEWAY.md "Setpoint lead")
+    mode: adaptive                     # off | fixed | adaptive (the aircraft's response lag, estimated from telemetry)
+    lead_s: 0.3                        # fixed: the lead; adaptive: until the first estimate
+    max_lead_s: 0.6                    # never more than this; the led setpoint still obeys firmware_limits
   twin_service: flight-dynamics        # the ServiceHealth that must be RUNNING for setpoints to flow
   require_twin_health: true
   link_status_rate_hz: 2               # vdt/d2p/link_status, and on every change of engagement/link/armed/mode

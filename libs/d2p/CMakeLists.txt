@@ -7,5 +7,6 @@ vdt_add_library(vdt_d2p
     src/command_client.cpp
     src/link_monitor.cpp
     src/telemetry.cpp
+    src/lead_compensator.cpp
     src/bridge.cpp
   DEPS vdt::mavlink Eigen3::Eigen)

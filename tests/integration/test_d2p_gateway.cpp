@@ -426,5 +426,23 @@ TEST(D2pGateway, RejectsABadConfig) {
   EXPECT_EQ(r.exit_code, 78);
   EXPECT_NE(r.err.find("type_mask"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.yaml:2"), std::string::npos) << r.err;
+
+  // The lead: an unknown mode, and a lead beyond its own bound, each named with its line.
+  std::ofstream(dir / "lead.yaml") << "d2p_gateway:\n  lead:\n    mode: sideways\n";
+  const auto mode = vdt::testing::run_program(vdt::testing::program_path("d2p-gateway"),
+                                              {"--config", (dir / "lead.yaml").string(), "--check-config"});
+  EXPECT_EQ(mode.exit_code, 78);
+  EXPECT_NE(mode.err.find("lead.mode"), std::string::npos) << mode.err;
+  EXPECT_NE(mode.err.find("lead.yaml:3"), std::string::npos) << mode.err;
+  std::ofstream(dir / "lead.yaml") << "d2p_gateway:\n  lead:\n    max_lead_s: 0.2\n    lead_s: 0.5\n";
+  const auto bound = vdt::testing::run_program(vdt::testing::program_path("d2p-gateway"),
+                                               {"--config", (dir / "lead.yaml").string(), "--check-config"});
+  EXPECT_EQ(bound.exit_code, 78);
+  EXPECT_NE(bound.err.find("lead.lead_s"), std::string::npos) << bound.err;
+  EXPECT_NE(bound.err.find("lead.yaml:4"), std::string::npos) << bound.err;
+  // The shipped configuration loads (its lead is adaptive).
+  const auto shipped = vdt::testing::run_program(vdt::testing::program_path("d2p-gateway"),
+                                                 {"--config", VDT_SOURCE_DIR "/config/d2p-gateway.yaml", "--check-config"});
+  EXPECT_EQ(shipped.exit_code, 0) << shipped.err;
   fs::remove_all(dir);
 }

@@ -66,6 +66,7 @@ void BridgeConfig::validate() const {
   }
   check_type_mask(type_mask);
   limits.validate();
+  lead.validate();
   positive("stale_threshold", stale_threshold);
   positive("telemetry_timeout", telemetry_timeout);
   positive("pre_stream", pre_stream);
@@ -78,6 +79,7 @@ Bridge::Bridge(BridgeConfig config, const Instant& start, std::optional<mavlink:
                std::optional<mavlink::SignatureVerifier> verifier)
     : config_((config.validate(), std::move(config))),
       shaper_(config_.limits, config_.type_mask),
+      lead_(config_.lead),
       commands_(config_.commands, config_.own_system, config_.own_component),
       monitor_(config_.telemetry_timeout),
       telemetry_(config_.aircraft_system, config_.aircraft_component),
@@ -142,15 +144,31 @@ std::optional<std::string> Bridge::engage_problem(const Instant& now) const {
 void Bridge::set_state(EngagementState s, const Instant&, BridgeOutput& out, const std::string& why) {
   if (s == state_) return;
   const EngagementState from = state_;
+  const bool was_flown = flown();
   state_ = s;
+  if (flown() && !was_flown) lead_.restart();  // the aircraft did not follow what was sent before
   const EventSeverity sev = s == EngagementState::holding ? EventSeverity::warning : EventSeverity::info;
   out.event(sev, "engagement." + to_string(s), to_string(from) + " -> " + to_string(s) + (why.empty() ? "" : ": " + why));
 }
 
 bool Bridge::store_twin(const TwinSample& twin, const Instant& now) {
-  if (twin_ && twin.stamp_ns < twin_->stamp_ns) return false;  // an older sample (another writer, or reordered)
+  if (twin_ && twin.stamp_ns < twin_->stamp_ns) {
+    // An older stamp is a reordered or repeated sample, dropped. But a sample that carries the next sequence
+    // numbers and a stamp older by more than the stale threshold is the twin host's clock stepping back
+    // (NTP, an operator, faketime): dropping those would hold every new state until the clock caught up
+    // with the last stamp before the step. Such a sample is taken and the step reported; the stale check
+    // then judges the new stamps on their own.
+    const auto ahead = static_cast<std::uint32_t>(twin.sequence - twin_->sequence);
+    const bool next_in_sequence = ahead > 0 && ahead < kClockStepSequenceWindow;
+    const bool stepped_back = twin_->stamp_ns - twin.stamp_ns > config_.stale_threshold.count();
+    if (!(next_in_sequence && stepped_back)) return false;
+    ++twin_clock_steps_;
+    lead_.restart();  // its twin history is on the old clock
+    pending_clock_step_s_ = static_cast<double>(twin_->stamp_ns - twin.stamp_ns) * 1e-9;
+  }
   twin_ = twin;
   twin_received_ = now.steady;
+  lead_.observe_twin(twin);
   return true;
 }
 
@@ -361,7 +379,7 @@ bool Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   if (pre_engaged && a.has_position) offset_ = a.position_ned_m - twin_->position_ned_m;
   std::optional<Eigen::Vector3d> aircraft_position;
   if (a.has_position && monitor_.link_up(now.steady)) aircraft_position = a.position_ned_m;
-  const ShapeResult r = shaper_.shape(*twin_, offset_, aircraft_position);
+  const ShapeResult r = shaper_.shape(flown() ? lead_.lead(*twin_) : *twin_, offset_, aircraft_position);
   if (r.refusal == ShapeRefusal::non_finite_twin || r.refusal == ShapeRefusal::non_finite_offset) {
     safety_stop("twin state not finite", now, out);
     return false;
@@ -373,6 +391,7 @@ bool Bridge::stream_setpoint(const Instant& now, BridgeOutput& out) {
   last_twin_age_s_ = seconds(twin_age(now));
   send(to_mavlink(*r.setpoint, boot_ms(now), config_.aircraft_system, config_.aircraft_component), out);
   monitor_.setpoint_sent(now.steady);
+  if (flown()) lead_.observe_setpoint(now.wall_ns, r.setpoint->velocity_ned_mps.cast<double>());
   ++setpoints_sent_;
   ++streamed_since_start_;
   out.setpoint_sent(*r.setpoint, setpoint_sequence_++, now);
@@ -411,7 +430,29 @@ void Bridge::watch_link(const Instant& now, BridgeOutput& out) {
   }
 }
 
+bool Bridge::flown() const noexcept {
+  return state_ == EngagementState::taking_off || state_ == EngagementState::engaged;
+}
+
+void Bridge::update_lead(const Instant& now, BridgeOutput& out) {
+  if (!flown()) return;
+  if (!lead_.update(now.wall_ns, monitor_.round_trip_time_s().value_or(-1.0))) return;
+  // Announced when it has moved noticeably, not at every renewal.
+  if (std::abs(lead_.lead_s() - announced_lead_s_) < 0.02) return;
+  announced_lead_s_ = lead_.lead_s();
+  out.event(EventSeverity::info, "d2p.lead",
+            "setpoint lead " + ms_text(std::chrono::nanoseconds(std::llround(lead_.lead_s() * 1e9))) +
+                " (aircraft response lag " +
+                ms_text(std::chrono::nanoseconds(std::llround(lead_.response_lag_s().value_or(0.0) * 1e9))) + ")");
+}
+
 void Bridge::tick(const Instant& now, BridgeOutput& out) {
+  if (pending_clock_step_s_) {
+    out.event(EventSeverity::warning, "twin.clock_step",
+              "the twin's stamps stepped back by " + std::to_string(*pending_clock_step_s_) +
+                  " s with its sequence going on: taken as the twin host's clock stepping back");
+    pending_clock_step_s_.reset();
+  }
   periodic(now, out);
   watch_link(now, out);
   if (state_ == EngagementState::disengaged && config_.auto_engage && !auto_engaged_ && !engage_problem(now)) {
@@ -438,6 +479,7 @@ void Bridge::tick(const Instant& now, BridgeOutput& out) {
   }
   flush_commands(now, out);
   advance(now, out);
+  update_lead(now, out);
   const AircraftState& a = telemetry_.state();
   if (twin_ && a.has_position) {
     monitor_.sync(twin_->position_ned_m + offset_, twin_->velocity_ned_mps, a.position_ned_m, a.velocity_ned_mps);
@@ -465,7 +507,11 @@ void Bridge::handle_frame(const mavlink::Frame& frame, const Instant& now, Bridg
       send(answer, out);
     }
   } else if (telemetry_.apply(frame, now.wall_ns)) {
-    out.aircraft_state(telemetry_.state());
+    const AircraftState& a = telemetry_.state();
+    if (flown() && a.has_position && frame.msgid() == mav::LocalPositionNed::kId) {
+      lead_.observe_aircraft(now.wall_ns, a.velocity_ned_mps);
+    }
+    out.aircraft_state(a);
   }
   advance(now, out);
 }
@@ -487,6 +533,9 @@ LinkReport Bridge::report(const Instant& now) {
   r.telemetry_loss_ratio = monitor_.telemetry_loss_ratio();
   r.round_trip_time_s = monitor_.round_trip_time_s().value_or(-1.0);
   r.twin_state_age_s = last_twin_age_s_;
+  r.lead_s = lead_.lead_s();
+  r.response_lag_s = lead_.response_lag_s().value_or(-1.0);
+  r.twin_clock_steps = twin_clock_steps_;
   r.setpoints_by_fallback = setpoints_by_fallback_;
   r.slots_skipped = slots_skipped_;
   r.sync_position_error_m = monitor_.sync_position_error_m();

@@ -1,5 +1,6 @@
 #include "vdt/d2p_gateway/config.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -24,6 +25,18 @@ d2p::FirmwareLimits read_limits(const config::Node& n, d2p::FirmwareLimits l) {
   l.max_horizontal_lead_m = n.get_in("max_horizontal_lead_m", 0.1, 100.0, l.max_horizontal_lead_m);
   l.max_up_lead_m = n.get_in("max_up_lead_m", 0.1, 100.0, l.max_up_lead_m);
   l.max_down_lead_m = n.get_in("max_down_lead_m", 0.1, 100.0, l.max_down_lead_m);
+  return l;
+}
+
+d2p::LeadConfig read_lead(const config::Node& n, d2p::LeadConfig l) {
+  const std::string mode = n.get_choice("mode", {"off", "fixed", "adaptive"}, d2p::to_string(l.mode));
+  l.mode = mode == "fixed" ? d2p::LeadMode::fixed : mode == "adaptive" ? d2p::LeadMode::adaptive : d2p::LeadMode::off;
+  l.max_lead_s = n.get_in("max_lead_s", 0.01, 2.0, l.max_lead_s);
+  l.lead_s = n.get_in("lead_s", 0.0, l.max_lead_s, std::min(l.lead_s, l.max_lead_s));
+  l.window_s = n.get_in("window_s", 1.0, 60.0, l.window_s);
+  l.min_excitation_mps = n.get_in("min_excitation_mps", 0.01, 20.0, l.min_excitation_mps);
+  l.max_acceleration_mps2 = n.get_in("max_acceleration_mps2", 0.0, 50.0, l.max_acceleration_mps2);
+  l.estimate_period_s = n.get_in("estimate_period_s", 0.1, 60.0, l.estimate_period_s);
   return l;
 }
 
@@ -69,6 +82,7 @@ GatewayConfig read_config(const config::Node& root) {
     for (const auto& v : vs->elements()) {
       c.vehicles.push_back(read_vehicle(v, c.allow_remote));
       if (!ids.insert(c.vehicles.back().vehicle_id).second) v.child("vehicle_id").fail("duplicate vehicle_id");
+      if (auto sig = v.find("signing")) c.vehicle_key_files[c.vehicles.back().vehicle_id] = sig->get_path("key_file");
     }
     if (c.vehicles.empty()) vs->fail("list at least one vehicle");
   } else {
@@ -100,6 +114,7 @@ GatewayConfig read_config(const config::Node& root) {
   b.auto_engage = s.get<bool>("auto_engage", false);
   b.require_twin_health = s.get<bool>("require_twin_health", true);
   b.land_with_twin = s.get<bool>("land_with_twin", b.land_with_twin);
+  if (auto l = s.find("lead")) b.lead = read_lead(*l, b.lead);
   c.disengage_action = s.get_choice("disengage_action", {"hold", "land"}, "hold") == "land" ? d2p::DisengageAction::land
                                                                                              : d2p::DisengageAction::hold;
   c.twin_service = s.get<std::string>("twin_service", c.twin_service);

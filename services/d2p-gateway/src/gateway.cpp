@@ -1,10 +1,8 @@
 #include "vdt/d2p_gateway/gateway.hpp"
 
 #include <poll.h>
-#include <sys/stat.h>
 
 #include <condition_variable>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -14,6 +12,7 @@
 #include "messages.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
+#include "vdt/mavlink/key_file.hpp"
 #include "vdt/mavlink_router/error.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 
@@ -34,22 +33,8 @@ bool flowing(EngagementState s) {
          s == EngagementState::arming || s == EngagementState::taking_off || s == EngagementState::engaged;
 }
 
-// 64 hex digits, in a file only this service may read (the key flies the aircraft).
-mavlink::SigningKey read_key(const std::filesystem::path& file) {
-  struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) throw std::runtime_error(file.string() + ": cannot read the signing key file");
-  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
-    throw std::runtime_error(file.string() + ": the signing key file must be readable by its owner only (chmod 600)");
-  }
-  std::ifstream in(file);
-  std::string hex;
-  in >> hex;
-  try {
-    return mavlink::SigningKey::from_hex(hex);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
-  }
-}
+// At most one signing.rejected event per vehicle this often: a stranger's flood must not flood the bus.
+constexpr auto kSigningEventPeriod = std::chrono::seconds(10);
 
 struct EventRecord {
   d2p::EventSeverity severity;
@@ -81,6 +66,8 @@ struct Gateway::Impl {
     std::tuple<EngagementState, bool, bool, std::uint32_t> last_key{EngagementState::disengaged, false, false, 0};
     bool published_once = false;
     Steady::time_point next_status{};
+    std::uint64_t signing_rejections_reported = 0;  // by the last signing.rejected event
+    Steady::time_point next_signing_event{};
     // twin_arrival, guarded by Impl::arrivals_mutex: the newest sample not yet handed to the bridge.
     std::optional<d2p::TwinSample> arrived;
     bool arrived_due = false;  // it arrived inside its slot's window (else it is the newest state, never sent)
@@ -162,13 +149,12 @@ struct Gateway::Impl {
   Impl(bus::Participant& p, GatewayConfig cfg, GatewayHooks hk)
       : config(std::move(cfg)),
         hooks(std::move(hk)),
-        key(config.signing_key_file ? std::optional(read_key(*config.signing_key_file)) : std::nullopt),
         physical_writer(p, bus::topics::physical_state),
         reanchor_writer(p, bus::topics::twin_reanchor),
         setpoint_writer(p, bus::topics::control_setpoint),
         status_writer(p, bus::topics::link_status) {
     for (const auto& v : config.vehicles) {
-      channels.push_back(std::make_unique<Channel>(v, config, key, start));
+      channels.push_back(std::make_unique<Channel>(v, config, key_for(v), start));
       index.emplace(v.vehicle_id, channels.back().get());
     }
     twin_reader.emplace(p, bus::topics::twin_state, [this](const msg::VehicleState& s, const bus::SampleMeta& m) {
@@ -322,21 +308,42 @@ struct Gateway::Impl {
     for (auto& o : outs) o.publish();
   }
 
+  // The vehicle's own key file, else the gateway's (mode 600 enforced by read_key_file), else no signing.
+  std::optional<mavlink::SigningKey> key_for(const VehicleEndpoint& v) const {
+    const auto own = config.vehicle_key_files.find(v.vehicle_id);
+    if (own != config.vehicle_key_files.end()) return mavlink::read_key_file(own->second);
+    if (config.signing_key_file) return mavlink::read_key_file(*config.signing_key_file);
+    return std::nullopt;
+  }
+
   void publish_status(Channel& ch, bool force) {
     const d2p::Instant now = clock_now();
     std::optional<msg::LinkStatus> s;
+    std::optional<std::string> signing_event;
     {
       std::lock_guard lock(ch.mutex);
+      const mavlink::ParserStats& ps = ch.bridge.parser_stats();
+      const std::uint64_t rejected = signing_rejections(ps);
+      if (rejected > ch.signing_rejections_reported && now.steady >= ch.next_signing_event) {
+        signing_event = signing_rejection_text(ps);
+        ch.signing_rejections_reported = rejected;
+        ch.next_signing_event = now.steady + kSigningEventPeriod;
+      }
       const auto status_key = std::make_tuple(ch.bridge.engagement(), ch.bridge.report(now).link_up,
                                        ch.bridge.aircraft().armed, ch.bridge.aircraft().custom_mode);
       if (force || !ch.published_once || status_key != ch.last_key || now.steady >= ch.next_status) {
         s = link_status(ch.endpoint.vehicle_id, ch.endpoint_text, ch.bridge.report(now), now.wall_ns);
+        set_signing(*s, ch.bridge.signing(), ps);
         ch.last_key = status_key;
         ch.published_once = true;
         ch.next_status = now.steady + std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config.link_status_rate_hz));
       }
     }
     if (s) status_writer.write(*s);
+    if (signing_event) {
+      hooks.log(ch.endpoint.vehicle_id + " signing.rejected: " + *signing_event);
+      hooks.event(d2p::EventSeverity::warning, "signing.rejected", *signing_event, ch.endpoint.vehicle_id);
+    }
   }
 
   void receive_loop(std::stop_token stop) {
@@ -365,7 +372,6 @@ struct Gateway::Impl {
 
   GatewayConfig config;
   GatewayHooks hooks;
-  std::optional<mavlink::SigningKey> key;
   // Every bridge's slot grid (start + k * period) and the stream thread's ticks share this origin.
   const d2p::Instant start = clock_now();
   // twin_arrival: the DDS listener only hands the newest sample over, the stream thread sends. Sending from

@@ -154,6 +154,25 @@ msg::LinkStatus link_status(const std::string& vehicle_id, const std::string& en
   return s;
 }
 
+std::uint64_t signing_rejections(const mavlink::ParserStats& ps) noexcept {
+  return ps.unsigned_rejected + ps.bad_signature + ps.replay + ps.stale_stream + ps.stream_table_full;
+}
+
+void set_signing(msg::LinkStatus& s, bool enabled, const mavlink::ParserStats& ps) {
+  s.signing_enabled(enabled);
+  s.signing_unsigned_rejected(ps.unsigned_rejected);
+  s.signing_bad_signature(ps.bad_signature);
+  s.signing_replayed(ps.replay);
+  s.signing_other_rejected(ps.stale_stream + ps.stream_table_full);
+}
+
+std::string signing_rejection_text(const mavlink::ParserStats& ps) {
+  return std::to_string(signing_rejections(ps)) + " frames refused since start: " +
+         std::to_string(ps.unsigned_rejected) + " unsigned, " + std::to_string(ps.bad_signature) +
+         " bad signature, " + std::to_string(ps.replay) + " replayed, " +
+         std::to_string(ps.stale_stream + ps.stream_table_full) + " other";
+}
+
 msg::Severity severity(d2p::EventSeverity s) {
   switch (s) {
     case d2p::EventSeverity::info: return msg::SEVERITY_INFO;

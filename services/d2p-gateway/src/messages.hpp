@@ -20,4 +20,11 @@ msg::LinkStatus link_status(const std::string& vehicle_id, const std::string& en
                             std::int64_t stamp_ns);
 msg::Severity severity(d2p::EventSeverity s);
 
+// Frames from the aircraft link that the signature verifier refused (every reason).
+std::uint64_t signing_rejections(const mavlink::ParserStats& ps) noexcept;
+// LinkStatus signing_* from the bridge's parser counters.
+void set_signing(msg::LinkStatus& s, bool enabled, const mavlink::ParserStats& ps);
+// The signing.rejected event's text: "12 frames refused since start: 10 unsigned, 1 bad signature, 1 replayed, 0 other".
+std::string signing_rejection_text(const mavlink::ParserStats& ps);
+
 }  // namespace vdt::d2p_gateway

@@ -3,3 +3,4 @@ vdt_add_test(test_d2p_command_client SOURCES test_d2p_command_client.cpp DEPS vd
 vdt_add_test(test_d2p_link_monitor SOURCES test_d2p_link_monitor.cpp DEPS vdt::d2p)
 vdt_add_test(test_d2p_engagement SOURCES test_d2p_engagement.cpp DEPS vdt::d2p)
 vdt_add_test(test_d2p_setpoint_trigger SOURCES test_d2p_setpoint_trigger.cpp DEPS vdt::d2p)
+vdt_add_test(test_d2p_lead SOURCES test_d2p_lead.cpp DEPS vdt::d2p)

@@ -38,7 +38,7 @@ struct Rig {
     while (slot.steady < now.steady) slot = slot + kPeriod;  // a test moved the clock on by hand
     set_now(slot);
     if (twin_live) {
-      twin.stamp_ns = now.wall_ns;
+      twin.stamp_ns = now.wall_ns + twin_clock_offset_ns;
       ++twin.sequence;
       bridge->on_twin_state(twin, now, out);
     }
@@ -97,6 +97,7 @@ struct Rig {
   std::size_t cursor = 0;
   d2p::TwinSample twin;
   bool twin_live = true;
+  std::int64_t twin_clock_offset_ns = 0;  // the twin host's clock against ours
   bool aircraft_live = true;
   bool link_up = true;  // false: every frame in either direction is lost
 };
@@ -522,6 +523,68 @@ TEST(D2pBridge, RejectsBadConfiguration) {
   c = {};
   c.setpoint_trigger = static_cast<d2p::SetpointTrigger>(7);
   EXPECT_THROW(d2p::Bridge(c, t), d2p::D2pError);
+}
+
+// The lead applies only while the aircraft is flown (not while setpoints merely prove life before Offboard),
+// and the led setpoint still goes through the firmware envelope.
+TEST_P(D2pEngagement, LeadsTheTwinOnlyWhileTheAircraftIsFlown) {
+  d2p::BridgeConfig c = config();
+  c.lead.mode = d2p::LeadMode::fixed;
+  c.lead.lead_s = 0.4;
+  Rig rig(c);
+  rig.twin.velocity_ned_mps = {1, 0, 0};  // moving, but the position is held fixed: no acceleration
+  rig.healthy();
+  rig.run(100ms);
+  rig.engage();
+  rig.run(300ms);
+  ASSERT_EQ(rig.bridge->engagement(), EngagementState::streaming);
+  EXPECT_FLOAT_EQ(rig.ac.received<mav::SetPositionTargetLocalNed>().back().first.x, 5.0F) << "no lead before Offboard";
+  ASSERT_TRUE(rig.run_until(EngagementState::engaged));
+  rig.step();
+  const auto led = rig.ac.received<mav::SetPositionTargetLocalNed>().back().first;
+  EXPECT_NEAR(led.x, 5.0 + 1.0 * 0.4, 1e-5) << "the twin's position 0.4 s ahead, with the offset";
+  EXPECT_FLOAT_EQ(led.vx, 1.0F);
+  EXPECT_DOUBLE_EQ(rig.bridge->report(rig.now).lead_s, 0.4);
+
+  // A lead that would ask for more than the firmware's position lead is clamped like any setpoint.
+  rig.twin.velocity_ned_mps = {10, 0, 0};
+  rig.step();
+  const auto clamped = rig.ac.received<mav::SetPositionTargetLocalNed>().back().first;
+  const Eigen::Vector3f from_aircraft = Eigen::Vector3f(clamped.x, clamped.y, clamped.z) - rig.ac.position;
+  EXPECT_LE(from_aircraft.head<2>().norm(), c.limits.max_horizontal_lead_m + 1e-4);
+  EXPECT_LE(clamped.vx, c.limits.max_horizontal_speed_mps);
+}
+
+// The twin host's clock 10 s ahead, then set right (a 10 s step back): the states go on in sequence, so the
+// bridge takes the new stamps instead of dropping every state until the clock catches up, and stays engaged.
+// A sample that is merely older (reordered, repeated) is still dropped.
+TEST_P(D2pEngagement, TakesTheTwinClockSteppingBackAndGoesOn) {
+  Rig rig(config());
+  rig.twin_clock_offset_ns = 10'000'000'000;
+  ASSERT_TRUE(rig.engage_fully());
+  rig.run(1s);
+  ASSERT_EQ(rig.bridge->engagement(), EngagementState::engaged);
+  rig.twin_clock_offset_ns = 0;
+  const std::size_t before = rig.out.setpoints.size();
+  rig.run(2s);
+  EXPECT_EQ(rig.bridge->engagement(), EngagementState::engaged);
+  EXPECT_GE(rig.out.setpoints.size() - before, 58U) << "the stream went on at 30 Hz";
+  EXPECT_TRUE(rig.out.has_event("twin.clock_step"));
+  EXPECT_EQ(rig.bridge->report(rig.now).twin_clock_steps, 1U);
+  ASSERT_TRUE(rig.bridge->newest_twin());
+  EXPECT_EQ(rig.bridge->newest_twin()->stamp_ns, rig.twin.stamp_ns);
+
+  d2p::TwinSample old = rig.twin;
+  old.stamp_ns -= 50'000'000;
+  old.sequence -= 5;
+  rig.bridge->on_twin_state(old, rig.now, rig.out);
+  EXPECT_EQ(rig.bridge->newest_twin()->stamp_ns, rig.twin.stamp_ns) << "an older sample is still dropped";
+  d2p::TwinSample earlier_run = rig.twin;  // far older but not next in sequence: not a clock step either
+  earlier_run.stamp_ns -= 20'000'000'000;
+  earlier_run.sequence -= 100;
+  rig.bridge->on_twin_state(earlier_run, rig.now, rig.out);
+  EXPECT_EQ(rig.bridge->newest_twin()->stamp_ns, rig.twin.stamp_ns);
+  EXPECT_EQ(rig.bridge->report(rig.now).twin_clock_steps, 1U);
 }
 
 INSTANTIATE_TEST_SUITE_P(Triggers, D2pEngagement,

@@ -33,6 +33,7 @@
 #include <string>
 
 #include "vdt/d2p/command_client.hpp"
+#include "vdt/d2p/lead_compensator.hpp"
 #include "vdt/d2p/link_monitor.hpp"
 #include "vdt/d2p/setpoint_shaper.hpp"
 #include "vdt/d2p/telemetry.hpp"
@@ -78,6 +79,8 @@ struct BridgeConfig {
   // When the engaged twin touches down, the aircraft is handed to AUTO.LAND: PX4's land detector (and its
   // disarm) works in Land, not while it holds an Offboard position setpoint at ground level.
   bool land_with_twin = true;
+  // While the aircraft is flown, send the twin's state this far ahead (lead_compensator.hpp).
+  LeadConfig lead;
 
   void validate() const;  // throws D2pError naming the parameter
 };
@@ -106,6 +109,9 @@ struct LinkReport {
   double telemetry_loss_ratio = 0.0;
   double round_trip_time_s = -1.0;  // -1 until a TIMESYNC answer came back
   double twin_state_age_s = 0.0;    // of the newest twin state when the last setpoint was made
+  double lead_s = 0.0;              // how far ahead of the twin the setpoints are made (LeadConfig)
+  double response_lag_s = -1.0;     // adaptive lead: the aircraft's estimated response lag; -1 until known
+  std::uint64_t twin_clock_steps = 0;  // the twin's stamps stepped back with its sequence going on
   std::uint64_t setpoints_by_fallback = 0;  // twin_arrival: sent by the timer because no twin sample came
   std::uint64_t slots_skipped = 0;          // twin_arrival: slots whose window passed unserved (a stall)
   double sync_position_error_m = 0.0;
@@ -143,6 +149,10 @@ class Bridge {
   [[nodiscard]] std::optional<SteadyClock::time_point> arrival_window_opens() const noexcept;
 
   [[nodiscard]] LinkReport report(const Instant& now);
+  // The parser's counters, the signing rejections among them (LinkStatus signing_*), and whether this
+  // bridge signs and verifies.
+  [[nodiscard]] const mavlink::ParserStats& parser_stats() const noexcept { return parser_.stats(); }
+  [[nodiscard]] bool signing() const noexcept { return parser_.verifier().has_value(); }
   [[nodiscard]] EngagementState engagement() const noexcept { return state_; }
   [[nodiscard]] const AircraftState& aircraft() const noexcept { return telemetry_.state(); }
   [[nodiscard]] const BridgeConfig& config() const noexcept { return config_; }
@@ -167,6 +177,8 @@ class Bridge {
   // twin_arrival: one attempt for the current slot (sent, withheld or a safety stop), then the next slot.
   void serve_slot(const Instant& now, BridgeOutput& out);
   void watch_link(const Instant& now, BridgeOutput& out);
+  [[nodiscard]] bool flown() const noexcept;  // the aircraft follows the setpoints: the lead applies
+  void update_lead(const Instant& now, BridgeOutput& out);
   void advance(const Instant& now, BridgeOutput& out);
   void handle_outcome(const CommandOutcome& o, const Instant& now, BridgeOutput& out);
   void handle_frame(const mavlink::Frame& frame, const Instant& now, BridgeOutput& out);
@@ -177,6 +189,7 @@ class Bridge {
 
   BridgeConfig config_;
   SetpointShaper shaper_;
+  LeadCompensator lead_;
   CommandClient commands_;
   LinkMonitor monitor_;
   TelemetryDecoder telemetry_;
@@ -211,6 +224,11 @@ class Bridge {
   SteadyClock::time_point slot_due_{};  // twin_arrival: the due time of the next slot not yet served
   std::uint64_t setpoints_by_fallback_ = 0;
   std::uint64_t slots_skipped_ = 0;
+  double announced_lead_s_ = -1.0;
+  // A stamp stepping back with the sequence going on by fewer than this many samples is a clock step.
+  static constexpr std::uint32_t kClockStepSequenceWindow = 1000;
+  std::uint64_t twin_clock_steps_ = 0;
+  std::optional<double> pending_clock_step_s_;  // reported at the next tick
   SteadyClock::time_point next_heartbeat_{};
   SteadyClock::time_point next_timesync_{};
 };

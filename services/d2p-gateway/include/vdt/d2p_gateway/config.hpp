@@ -5,6 +5,7 @@
 // the start with file, line, key and reason (config::ConfigError).
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,8 @@ struct GatewayConfig {
   std::string twin_service = "flight-dynamics";
   double link_status_rate_hz = 2.0;
   bool allow_remote = false;
-  std::optional<std::filesystem::path> signing_key_file;
+  std::optional<std::filesystem::path> signing_key_file;  // every vehicle's, unless it has its own:
+  std::map<std::string, std::filesystem::path> vehicle_key_files;  // vehicles[].signing.key_file by vehicle_id
 
   [[nodiscard]] d2p::BridgeConfig bridge_for(const VehicleEndpoint& v) const;
 };

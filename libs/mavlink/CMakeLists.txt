@@ -1,6 +1,7 @@
 # vdt::mavlink - MAVLink 2 codec: typed messages derived from definitions, framing, signing, stream parser.
 vdt_add_library(vdt_mavlink
   SOURCES
+    src/key_file.cpp
     src/log_frame.cpp
     src/parser.cpp
     src/parser_stats.cpp

@@ -14,4 +14,5 @@ vdt_add_library(vdt_px4sim
     src/param_protocol.cpp
     src/mission_protocol.cpp
     src/px4_node.cpp
+    src/signing_store.cpp
   DEPS vdt::control vdt::mavlink vdt::vehicle vdt::config Eigen3::Eigen)

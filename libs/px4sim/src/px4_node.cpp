@@ -1,9 +1,14 @@
 #include "vdt/px4sim/px4_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include "vdt/dynamics/quaternion.hpp"
+#include "vdt/mavlink/error.hpp"
+#include "vdt/mavlink/key_file.hpp"
 #include "vdt/mavlink/messages.hpp"
 
 namespace vdt::px4sim {
@@ -13,19 +18,10 @@ namespace ml = vdt::mavlink;
 namespace {
 constexpr double kEarthRadius = 6378137.0;  // WGS-84 equatorial, flat-earth projection about home
 
-ml::StreamParser make_parser(const std::optional<SigningOptions>& signing) {
+ml::ParserConfig strict_endpoint() {
   ml::ParserConfig cfg;
-  cfg.deliver_unknown = false;  // a strict endpoint
-  if (!signing) return ml::StreamParser(cfg);
-  ml::SigningPolicy policy;
-  policy.require_signed = signing->require_signed;
-  return ml::StreamParser(cfg, ml::SignatureVerifier(signing->key, policy, signing->clock));
-}
-
-ml::Sender make_sender(const Commander& c, const std::optional<SigningOptions>& signing) {
-  const Px4Params& p = c.params();
-  if (!signing) return ml::Sender(p.sysid, p.compid);
-  return ml::Sender(p.sysid, p.compid, ml::Signer(signing->key, signing->link_id, signing->clock));
+  cfg.deliver_unknown = false;
+  return cfg;
 }
 
 std::uint32_t boot_ms(double now_s) { return static_cast<std::uint32_t>(std::llround(std::max(0.0, now_s) * 1e3)); }
@@ -50,19 +46,101 @@ ml::MavState system_status(const Commander& c) {
 
 }  // namespace
 
+std::uint64_t signing_rejections(const ml::ParserStats& parser, const NodeCounters& node) noexcept {
+  return parser.unsigned_rejected + parser.bad_signature + parser.replay + parser.stale_stream +
+         parser.stream_table_full + node.unprovisioned_rejected + node.setup_signing_refused;
+}
+
 Px4Node::Px4Node(Commander& commander, std::optional<SigningOptions> signing)
     : commander_(commander),
-      parser_(make_parser(signing)),
-      sender_(make_sender(commander, signing)),
+      parser_(strict_endpoint()),
+      sender_(commander.params().sysid, commander.params().compid),
       params_(commander),
-      missions_(commander) {}
+      missions_(commander),
+      signing_(std::move(signing)) {
+  sync_signing(true);
+}
+
+void Px4Node::set_trusted_link(bool trusted) {
+  trusted_ = trusted;
+  sync_signing(true);
+}
+
+void Px4Node::sync_signing(bool force) {
+  if (!signing_) return;
+  const SigningKeyStore* store = signing_->store.get();
+  if (!force && (store == nullptr || store->generation() == store_generation_)) return;
+  const std::optional<ml::SigningKey> key = store != nullptr ? store->key() : signing_->key;
+  const std::uint64_t initial = store != nullptr ? store->initial_timestamp() : 0;
+  if (store != nullptr) store_generation_ = store->generation();
+  if (!key) {
+    parser_.set_verifier(std::nullopt);
+    sender_.set_signer(std::nullopt);
+    return;
+  }
+  ml::SigningPolicy policy;
+  policy.require_signed = signing_->require_signed && !trusted_;
+  parser_.set_verifier(ml::SignatureVerifier(*key, policy, signing_->clock));
+  // Our timestamps never go back on this link, whatever the new key's initial timestamp says.
+  const std::uint64_t last = std::max(initial, sender_.signer() ? sender_.signer()->last_timestamp() : 0);
+  sender_.set_signer(ml::Signer(*key, signing_->link_id, signing_->clock, last));
+}
 
 bool Px4Node::for_us(std::uint8_t target_system, std::uint8_t target_component) const {
   return addressed_to(commander_.params(), target_system, target_component);
 }
 
 void Px4Node::receive(std::span<const std::uint8_t> datagram, double now_s, std::vector<ml::Frame>& out) {
-  parser_.feed_datagram(datagram, [&](const ml::Frame& frame) { dispatch(frame, now_s, out); });
+  sync_signing();  // another link may have been given a new key
+  parser_.feed_datagram(datagram, [&](const ml::Frame& frame) {
+    // Signing required and no key yet: fail closed rather than obey anyone (PX4 would accept everything).
+    if (signing_ && signing_->require_signed && !trusted_ && !sender_.signing()) {
+      ++counters_.unprovisioned_rejected;
+      return;
+    }
+    dispatch(frame, now_s, out);
+  });
+}
+
+void Px4Node::status_text(ml::MavSeverity severity, const std::string& text, std::vector<ml::Frame>& out) {
+  ml::Statustext t;
+  t.severity = severity;
+  t.set_text(text);
+  out.push_back(sender_.encode(t));
+}
+
+void Px4Node::setup_signing(const ml::SetupSigning& s, std::vector<ml::Frame>& out) {
+  if (!trusted_ || !signing_ || !signing_->store) {
+    ++counters_.setup_signing_refused;  // reported with the other rejections, never one text per frame
+    return;
+  }
+  const ml::SigningKey key(s.secret_key);
+  try {
+    signing_->store->provision(key, s.initial_timestamp);
+  } catch (const ml::MavlinkError&) {
+    ++counters_.setup_signing_refused;
+    status_text(ml::MavSeverity::critical, "Signing key could not be stored", out);
+    return;
+  }
+  ++counters_.setup_signing_accepted;
+  sync_signing();
+  status_text(ml::MavSeverity::info, ml::is_zero(key) ? "Signing disabled" : "Signing key set", out);
+}
+
+void Px4Node::report_rejections(double now_s, std::vector<ml::Frame>& out) {
+  const ml::ParserStats& ps = parser_.stats();
+  const std::uint64_t total = signing_rejections(ps, counters_);
+  if (total == rejections_reported_ || now_s < next_rejection_report_s_) return;
+  rejections_reported_ = total;
+  next_rejection_report_s_ = now_s + kRejectionReportPeriodS;
+  // Totals since start, within STATUSTEXT's 50 characters for counts below 1000: "Refused: 12 unsigned,
+  // 3 forged, 2 replayed, 0 setup" (the vehicle-sim log has the full breakdown).
+  status_text(ml::MavSeverity::warning,
+              "Refused: " + std::to_string(ps.unsigned_rejected + counters_.unprovisioned_rejected) + " unsigned, " +
+                  std::to_string(ps.bad_signature) + " forged, " +
+                  std::to_string(ps.replay + ps.stale_stream + ps.stream_table_full) + " replayed, " +
+                  std::to_string(counters_.setup_signing_refused) + " setup",
+              out);
 }
 
 void Px4Node::dispatch(const ml::Frame& fr, double now_s, std::vector<ml::Frame>& out) {
@@ -71,7 +149,13 @@ void Px4Node::dispatch(const ml::Frame& fr, double now_s, std::vector<ml::Frame>
     ++counters_.ignored_own_source;  // our own frames coming back (PX4 ignores them)
     return;
   }
-  if (auto c = ml::decode<ml::CommandLong>(fr)) {
+  if (auto ss = ml::decode<ml::SetupSigning>(fr)) {
+    if (!for_us(ss->target_system, ss->target_component)) {
+      ++counters_.ignored_target;
+      return;
+    }
+    setup_signing(*ss, out);
+  } else if (auto c = ml::decode<ml::CommandLong>(fr)) {
     if (!for_us(c->target_system, c->target_component)) {
       ++counters_.ignored_target;
       return;
@@ -333,7 +417,9 @@ void Px4Node::emit(double now_s, const VehicleSnapshot& measured, std::vector<ml
 
 void Px4Node::emit(double now_s, const VehicleSnapshot& measured, const Announcements& news,
                    std::vector<ml::Frame>& out) {
+  sync_signing();
   last_ = measured;
+  report_rejections(now_s, out);
   for (const StatusMessage& m : news.status) {
     ml::Statustext t;
     t.severity = m.severity;

@@ -114,7 +114,12 @@ Json to_j(const vdt_msg_LinkStatus& s) {
               VDT_F(twin_state_age_s),
               VDT_F(sync_position_error_m),
               VDT_F(sync_velocity_error_mps),
-              VDT_F(mavlink_errors)};
+              VDT_F(mavlink_errors),
+              VDT_F(signing_enabled),
+              VDT_F(signing_unsigned_rejected),
+              VDT_F(signing_bad_signature),
+              VDT_F(signing_replayed),
+              VDT_F(signing_other_rejected)};
 }
 Json to_j(const vdt_msg_ServiceHealth& s) {
   return Json{VDT_F(instance_id), VDT_F(service),  VDT_F(host),     VDT_F(pid),   VDT_F(version),

@@ -22,7 +22,7 @@ struct Published {
 };
 
 // Copied from the reference table (message | id | extra | len base/with extensions).
-constexpr std::array<Published, 36> kPublished{{
+constexpr std::array<Published, 37> kPublished{{
     {"HEARTBEAT", 0, 50, 9, 9},
     {"SYS_STATUS", 1, 124, 31, 43},
     {"SYSTEM_TIME", 2, 137, 12, 12},
@@ -60,6 +60,7 @@ constexpr std::array<Published, 36> kPublished{{
     {"MISSION_ACK", 47, 153, 3, 8},
     {"MISSION_REQUEST_INT", 51, 196, 4, 5},
     {"MISSION_ITEM_INT", 73, 38, 37, 38},
+    {"SETUP_SIGNING", 256, 71, 42, 42},
 }};
 
 TEST(MavlinkDefinitions, CrcCheckValue) {

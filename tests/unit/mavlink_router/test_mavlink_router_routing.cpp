@@ -28,7 +28,9 @@ TEST(MavlinkRouterTargets, OffsetsFromDefinitionsMatchThePublishedLayouts) {
                                {77, 8, 9},  {84, 50, 51}, {111, 16, 17},
                                // parameter and mission protocols (common.xml; node-mavlink's offsets)
                                {20, 2, 3},  {21, 0, 1},   {23, 4, 5},   {41, 2, 3},   {43, 0, 1},
-                               {44, 2, 3},  {45, 0, 1},   {47, 0, 1},   {51, 2, 3},   {73, 32, 33}};
+                               {44, 2, 3},  {45, 0, 1},   {47, 0, 1},   {51, 2, 3},   {73, 32, 33},
+                               // SETUP_SIGNING: uint64 initial_timestamp first, then the targets
+                               {256, 8, 9}};
   ASSERT_EQ(kTargetedMessages.size(), std::size(expected));
   for (const auto& e : expected) {
     const TargetFields* t = find_target_fields(e.id);

@@ -8,6 +8,7 @@
 #include "vdt/mavlink/enums.hpp"
 #include "vdt/mavlink/error.hpp"
 #include "vdt/mavlink/frame.hpp"
+#include "vdt/mavlink/key_file.hpp"
 #include "vdt/mavlink/log_frame.hpp"
 #include "vdt/mavlink/message_table.hpp"
 #include "vdt/mavlink/messages.hpp"

@@ -23,7 +23,8 @@ using CommonMessages =
                 SetPositionTargetLocalNed, PositionTargetLocalNed, HighresImu, Timesync, BatteryStatus,
                 HomePosition, ExtendedSysState, Statustext, Odometry, AutopilotVersion, ParamRequestRead,
                 ParamRequestList, ParamValue, ParamSet, MissionSetCurrent, MissionCurrent, MissionRequestList,
-                MissionCount, MissionClearAll, MissionItemReached, MissionAck, MissionRequestInt, MissionItemInt>;
+                MissionCount, MissionClearAll, MissionItemReached, MissionAck, MissionRequestInt, MissionItemInt,
+                SetupSigning>;
 
 template <Message... M>
 constexpr auto make_message_infos(MessageList<M...> /*list*/) {

@@ -329,4 +329,23 @@ struct MissionItemInt {
   bool operator==(const MissionItemInt&) const = default;
 };
 
+// SETUP_SIGNING (256): hands a vehicle its signing key. PX4 accepts it only on its USB link; an all-zero key
+// turns signing off. The payload holds the secret: never log a decoded SetupSigning.
+struct SetupSigning {
+  static constexpr std::uint32_t kId = 256;
+  static constexpr std::string_view kName = "SETUP_SIGNING";
+  std::uint8_t target_system = 0;
+  std::uint8_t target_component = 0;
+  std::array<std::uint8_t, 32> secret_key{};
+  std::uint64_t initial_timestamp = 0;  // signing timestamp (10 us since 2015) the vehicle starts from
+
+  static constexpr auto fields() {
+    return std::tuple{field("target_system", &SetupSigning::target_system),
+                      field("target_component", &SetupSigning::target_component),
+                      field("secret_key", &SetupSigning::secret_key),
+                      field("initial_timestamp", &SetupSigning::initial_timestamp)};
+  }
+  bool operator==(const SetupSigning&) const = default;
+};
+
 }  // namespace vdt::mavlink

@@ -99,6 +99,8 @@ class StreamParser {
   [[nodiscard]] std::size_t pending() const noexcept { return tail_ - head_; }
   [[nodiscard]] const ParserConfig& config() const noexcept { return config_; }
   [[nodiscard]] const std::optional<SignatureVerifier>& verifier() const noexcept { return verifier_; }
+  // A new key (SETUP_SIGNING) or none: the stream table starts empty, counters are kept.
+  void set_verifier(std::optional<SignatureVerifier> verifier) { verifier_ = std::move(verifier); }
 
  private:
   enum class Step : std::uint8_t { need_more, discarded, frame };

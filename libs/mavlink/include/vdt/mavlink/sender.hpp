@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include "vdt/mavlink/codec.hpp"
 #include "vdt/mavlink/frame.hpp"
@@ -42,6 +43,8 @@ class Sender {
   [[nodiscard]] std::uint8_t next_sequence() const noexcept { return seq_; }
   [[nodiscard]] bool signing() const noexcept { return signer_.has_value(); }
   [[nodiscard]] const std::optional<Signer>& signer() const noexcept { return signer_; }
+  // A new key (SETUP_SIGNING) or none; the sequence number runs on.
+  void set_signer(std::optional<Signer> signer) { signer_ = std::move(signer); }
 
  private:
   std::uint8_t sysid_;

@@ -3,6 +3,7 @@ flight_dynamics:
   mode: realtime            # or lockstep: as fast as possible (tests, batch runs)
   state_rate_hz: 100
   control_rate_hz: 500      # a multiple of state_rate_hz: states leave on an even grid
+  workers: auto             # threads the twins are spread over: auto (one per core) or 1..256
   # The AeroDB comes from aerodb-service over the bus (the one it announces active, or aerodb_id: ID);
   # aerodb_file: PATH flies a file instead, for a run without aerodb-service.
   gains: control/kp2_gains.yaml

@@ -18,6 +18,7 @@
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/offboard_link.hpp"
 
 namespace {
 
@@ -65,55 +66,12 @@ ml::SetPositionTargetLocalNed climb(float vz) {
 }
 
 // A ground station: heartbeat at 1 Hz as GCS, optional setpoint stream at 20 Hz, everything it hears parsed.
-class Client {
+class Client : public vdt::testing::OffboardLink {
  public:
   Client(mr::Ipv4Address vehicle, std::optional<ml::SigningKey> key = std::nullopt)
-      : socket_(mr::loopback(0)),
-        vehicle_(vehicle),
-        sender_(key ? ml::Sender(255, 190, ml::Signer(*key, 1)) : ml::Sender(255, 190)),
-        parser_(ml::ParserConfig{}, key ? std::optional(ml::SignatureVerifier(*key)) : std::nullopt) {}
-
-  template <class M>
-  ml::Frame send(const M& msg) {
-    const ml::Frame f = sender_.encode(msg);
-    send_frame(f);
-    return f;
-  }
-  void send_frame(const ml::Frame& f) { socket_.send_to(f.bytes(), vehicle_); }
-
-  // Runs the link for up to `timeout`, calling `until` on each frame; true when it returned true.
-  bool pump(std::chrono::milliseconds timeout, const std::function<bool(const ml::Frame&)>& until) {
-    const auto end = Clock::now() + timeout;
-    while (Clock::now() < end) {
-      const auto now = Clock::now();
-      if (now >= next_heartbeat_) {
-        ml::Heartbeat hb;
-        hb.type = ml::MavType::gcs;
-        hb.autopilot = ml::MavAutopilot::invalid;
-        send(hb);
-        next_heartbeat_ = now + 1s;
-      }
-      if (stream && now >= next_setpoint_) {
-        send(setpoint);
-        next_setpoint_ = now + 50ms;
-      }
-      if (!socket_.wait_readable(5ms)) continue;
-      std::array<std::uint8_t, 65536> buf{};
-      for (;;) {
-        const auto r = socket_.receive(buf);
-        if (r.status != mr::IoStatus::done) break;
-        bool hit = false;
-        parser_.feed_datagram(std::span<const std::uint8_t>(buf.data(), r.size), [&](const ml::Frame& f) {
-          ++received;
-          if (!f.is_signed()) ++received_unsigned;
-          if (auto hb = ml::decode<ml::Heartbeat>(f)) last_heartbeat = *hb;
-          if (auto lp = ml::decode<ml::LocalPositionNed>(f)) last_position = *lp;
-          if (!hit && until(f)) hit = true;
-        });
-        if (hit) return true;
-      }
-    }
-    return false;
+      : OffboardLink(vehicle, key ? ml::Sender(255, 190, ml::Signer(*key, 1)) : ml::Sender(255, 190),
+                     ml::StreamParser(ml::ParserConfig{}, key ? std::optional(ml::SignatureVerifier(*key)) : std::nullopt)) {
+    setpoint = climb(0.0F);
   }
 
   // The first COMMAND_ACK that arrives within the timeout.
@@ -139,20 +97,18 @@ class Client {
     });
   }
 
-  bool stream = false;
-  ml::SetPositionTargetLocalNed setpoint = climb(0.0F);
   std::optional<ml::Heartbeat> last_heartbeat;
   std::optional<ml::LocalPositionNed> last_position;
   std::uint64_t received = 0;
   std::uint64_t received_unsigned = 0;
 
  private:
-  mr::UdpSocket socket_;
-  mr::Ipv4Address vehicle_;
-  ml::Sender sender_;
-  ml::StreamParser parser_;
-  Clock::time_point next_heartbeat_{};
-  Clock::time_point next_setpoint_{};
+  void on_frame(const ml::Frame& f) override {
+    ++received;
+    if (!f.is_signed()) ++received_unsigned;
+    if (auto hb = ml::decode<ml::Heartbeat>(f)) last_heartbeat = *hb;
+    if (auto lp = ml::decode<ml::LocalPositionNed>(f)) last_position = *lp;
+  }
 };
 
 struct Sim {
@@ -236,6 +192,8 @@ TEST(VehicleSimProcess, SigningRequiredAndReplayRejected) {
     }
     k << "\n";
   }
+  // A signing key file is the aircraft's secret: vehicle-sim refuses one that others can read.
+  fs::permissions(dir / "key.hex", fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
   std::ofstream(dir / "sim.yaml") << "vehicle_sim:\n"
                                      "  link: {address: 127.0.0.1, port: 0}\n"
                                      "  signing: {mode: required, key_file: key.hex}\n"

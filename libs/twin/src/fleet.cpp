@@ -6,7 +6,9 @@
 namespace vdt::twin {
 
 Fleet::Fleet(FleetConfig config, FleetOutput& output)
-    : config_(std::move(config)), out_(output), dt_(1.0 / config_.control_rate_hz), state_period_(1.0 / config_.state_rate_hz) {}
+    : config_(std::move(config)), out_(output), dt_(1.0 / config_.control_rate_hz),
+      state_period_(1.0 / config_.state_rate_hz),
+      next_state_time_(state_period_) {}
 
 std::string Fleet::waiting_for() const {
   if (started()) return "";

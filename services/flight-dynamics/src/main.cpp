@@ -1,19 +1,22 @@
 // flight-dynamics: runs the digital twin of each configured vehicle (libs/twin: the KP-2 model on an AeroDB,
 // flown by its own PX4-style autopilot) against the wall clock (realtime) or as fast as it can (lockstep, for
 // tests and batch runs). The AeroDB comes over the bus from aerodb-service (its content, verified against the
-// announced checksum), so a twin on any host flies on it; `aerodb_file` is for stand-alone runs. This file is
-// wiring: what arrives goes to the Fleet on the stepping thread, what the Fleet hands out goes to the bus.
-#include <deque>
-#include <mutex>
+// announced checksum), so a twin on any host flies on it; `aerodb_file` is for stand-alone runs. The twins are
+// spread over worker threads (libs/twin's FleetScheduler, `workers:` one per core by default), each worker on its
+// own absolute deadlines. This file is wiring: what arrives goes to the scheduler, what the twins hand out goes
+// to the bus (from the worker threads: the writer, events and health are thread-safe).
+#include <cmath>
 
 #include "vdt/aero/aerodb_io.hpp"
 #include "vdt/aero/error.hpp"
+#include "vdt/bus/filtered_reader.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/control/gains.hpp"
 #include "vdt/runtime/health.hpp"
 #include "vdt/runtime/service.hpp"
 #include "vdt/twin/fleet.hpp"
+#include "vdt/twin/fleet_scheduler.hpp"
 #include "vdt/vehicle/load_parameters.hpp"
 
 namespace {
@@ -25,6 +28,7 @@ struct Config {
   double state_rate_hz = 100.0;
   double control_rate_hz = 500.0;  // a multiple of the 100 Hz state rate, so states leave on a 10 ms grid
   double duration_s = 0.0;         // 0: until stopped
+  unsigned workers = 0;            // 0: one per core
   std::optional<std::filesystem::path> aerodb_file;  // stand-alone: fly on this file, not on the bus's
   std::string aerodb_id;                             // from the bus: this database (empty: the active one)
   std::optional<std::filesystem::path> gains;
@@ -39,6 +43,15 @@ Config read_config(const vdt::config::Node& root) {
   c.state_rate_hz = s.get_in("state_rate_hz", 1, 1000, c.state_rate_hz);
   c.control_rate_hz = s.get_in("control_rate_hz", 50, 2000, c.control_rate_hz);
   if (c.control_rate_hz < c.state_rate_hz) s.child("control_rate_hz").fail("must be at least state_rate_hz");
+  if (const double ratio = c.control_rate_hz / c.state_rate_hz; std::abs(ratio - std::round(ratio)) > 1e-9)
+    s.child("control_rate_hz").fail("must be a whole multiple of state_rate_hz (" + std::to_string(c.state_rate_hz) +
+                                    " Hz), so states leave on an even grid");
+  if (const std::string w = s.get<std::string>("workers", "auto"); w != "auto") {
+    const auto node = s.child("workers");
+    const int n = node.as<int>();
+    if (n < 1 || n > 256) node.fail("between 1 and 256 worker threads, or auto (one per core)");
+    c.workers = static_cast<unsigned>(n);
+  }
   c.duration_s = s.get_in("duration_s", 0, 1e6, 0.0);
   if (s.has("aerodb")) s.child("aerodb").fail("the AeroDB now comes from aerodb-service over the bus: remove this key "
                                               "(or name a file for a stand-alone run with aerodb_file)");
@@ -78,18 +91,6 @@ Config read_config(const vdt::config::Node& root) {
   return c;
 }
 
-// What arrived from the bus since the last step; verified databases are parsed on the reader's thread, so the
-// stepping thread only swaps pointers.
-struct Inbox {
-  std::mutex mutex;
-  std::deque<msg::OperatorCommand> commands;
-  std::deque<msg::VehicleState> reanchors;
-  std::deque<msg::AeroDbSelection> selections;
-  std::deque<tw::VerifiedAeroDb> databases;
-  std::deque<std::string> active;
-  std::deque<std::string> withdrawn;
-};
-
 class BusOutput : public tw::FleetOutput {
  public:
   BusOutput(vdt::runtime::ServiceContext& ctx, vdt::bus::Writer<msg::VehicleState>& states) : ctx_(ctx), states_(states) {}
@@ -106,6 +107,25 @@ class BusOutput : public tw::FleetOutput {
  private:
   vdt::runtime::ServiceContext& ctx_;
   vdt::bus::Writer<msg::VehicleState>& states_;
+};
+
+// Which twins cannot keep up: DEGRADED naming them (the D2P gateway stops forwarding a DEGRADED twin), RUNNING
+// again once every worker has gone 10 s without a stall.
+class BusHealth : public tw::FleetHealth {
+ public:
+  explicit BusHealth(vdt::runtime::ServiceContext& ctx) : ctx_(ctx) {}
+  void behind(const std::vector<std::string>& vehicles, const std::string& detail) override {
+    if (vehicles.empty()) {
+      ctx_.log().info("twin.all_keeping_up", {});
+      ctx_.set_health(msg::SERVICE_STATE_RUNNING, "");
+    } else {
+      ctx_.log().warn("twin.degraded", {{"reason", detail}});
+      ctx_.set_health(msg::SERVICE_STATE_DEGRADED, detail);
+    }
+  }
+
+ private:
+  vdt::runtime::ServiceContext& ctx_;
 };
 
 }  // namespace
@@ -132,32 +152,39 @@ int main(int argc, char** argv) {
     fc.state_rate_hz = config.state_rate_hz;
     fc.aerodb_id = config.aerodb_id;
 
+    // Observers that ask for one vehicle (vdt echo --vehicle) use the bus's vehicle filter; with it registered
+    // here the writer can filter for them where Fast DDS filters on the writer side (docs/FLEET.md).
+    vdt::bus::enable_vehicle_filter(ctx.bus());
     vdt::bus::Writer<msg::VehicleState> states(ctx.bus(), vdt::bus::topics::twin_state);
     BusOutput output(ctx, states);
-    tw::Fleet fleet(fc, output);
+    BusHealth health(ctx);
+    tw::SchedulerConfig sc;
+    sc.fleet = std::move(fc);
+    sc.workers = config.workers;
+    sc.lockstep = config.lockstep;
+    sc.duration_s = config.duration_s;
+    tw::FleetScheduler twins(sc, output, health);
+    ctx.log().info("twins.workers", {{"workers", twins.workers()}, {"vehicles", config.vehicles.size()}});
     if (config.aerodb_file) {
       auto db = std::make_shared<const vdt::aero::AeroDb>(vdt::aero::read_aerodb(*config.aerodb_file));
       const std::string id = db->info().id;
-      fleet.offer({db, "sha256:" + vdt::aero::content_checksum(*db)});
-      fleet.set_active(id);
+      twins.offer({db, "sha256:" + vdt::aero::content_checksum(*db)});
+      twins.set_active(id);
     }
 
-    Inbox inbox;
-    auto push = [&](auto& queue, auto value) {
-      std::lock_guard lock(inbox.mutex);
-      queue.push_back(std::move(value));
-    };
+    // Inputs go to the scheduler straight from the listener threads; each worker applies its own between steps.
+    // Verified databases are parsed here, so the workers only swap pointers.
     vdt::bus::Reader<msg::OperatorCommand> commands(
         ctx.bus(), vdt::bus::topics::operator_command, [&](const msg::OperatorCommand& c, const vdt::bus::SampleMeta& m) {
-          if (m.valid_data) push(inbox.commands, c);
+          if (m.valid_data) twins.command(c);
         });
     vdt::bus::Reader<msg::VehicleState> reanchors(
         ctx.bus(), vdt::bus::topics::twin_reanchor, [&](const msg::VehicleState& s, const vdt::bus::SampleMeta& m) {
-          if (m.valid_data) push(inbox.reanchors, s);
+          if (m.valid_data) twins.reanchor(s);
         });
     vdt::bus::Reader<msg::AeroDbSelection> selections(
         ctx.bus(), vdt::bus::topics::aerodb_selection, [&](const msg::AeroDbSelection& s, const vdt::bus::SampleMeta& m) {
-          if (m.valid_data) push(inbox.selections, s);
+          if (m.valid_data) twins.select(s);
         });
     std::optional<vdt::bus::Reader<msg::AeroDbContent>> contents;
     std::optional<vdt::bus::Reader<msg::AeroDbAnnouncement>> announcements;
@@ -172,7 +199,7 @@ int main(int argc, char** argv) {
                                vdt::aero::parse_aerodb_verified(bytes, source, c.checksum().c_str()));
                            if (db->info().id != c.db_id().c_str())
                              throw vdt::aero::AeroDbError(source, "", "the content is database '" + db->info().id + "'");
-                           push(inbox.databases, tw::VerifiedAeroDb{db, c.checksum().c_str()});
+                           twins.offer(tw::VerifiedAeroDb{db, c.checksum().c_str()});
                          } catch (const std::exception& e) {
                            ctx.log().error("aerodb.rejected", {{"db", std::string(c.db_id().c_str())}, {"reason", e.what()}});
                            ctx.event(msg::SEVERITY_ERROR, "aerodb.rejected", e.what());
@@ -180,71 +207,40 @@ int main(int argc, char** argv) {
                        });
       announcements.emplace(ctx.bus(), vdt::bus::topics::aerodb,
                             [&](const msg::AeroDbAnnouncement& a, const vdt::bus::SampleMeta& m) {
-                              if (m.valid_data && a.active()) push(inbox.active, std::string(a.db_id().c_str()));
+                              if (m.valid_data && a.active()) twins.set_active(a.db_id().c_str());
                               if (!m.valid_data && m.instance_state == vdt::bus::InstanceState::Disposed)
-                                push(inbox.withdrawn, std::string(a.db_id().c_str()));
+                                twins.withdraw(a.db_id().c_str());
                             });
-      ctx.set_health(msg::SERVICE_STATE_STARTING, "waiting for " + fleet.waiting_for());
+      ctx.set_health(msg::SERVICE_STATE_STARTING, "waiting for " + twins.waiting_for());
     }
 
-    const double dt = 1.0 / config.control_rate_hz;
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
-    auto next = std::chrono::steady_clock::now();
-    uint64_t overruns = 0;
-    bool was_started = fleet.started();
-    std::deque<std::chrono::steady_clock::time_point> recent_overruns;
-    while (!ctx.stop().stop_requested()) {
-      Inbox now;
-      {
-        std::lock_guard lock(inbox.mutex);
-        now.commands.swap(inbox.commands);
-        now.reanchors.swap(inbox.reanchors);
-        now.selections.swap(inbox.selections);
-        now.databases.swap(inbox.databases);
-        now.active.swap(inbox.active);
-        now.withdrawn.swap(inbox.withdrawn);
-      }
-      for (const auto& d : now.databases) fleet.offer(d);
-      for (const auto& a : now.active) fleet.set_active(a);
-      for (const auto& w : now.withdrawn) fleet.withdraw(w);
-      for (const auto& s : now.selections) fleet.select(s);
-      for (const auto& c : now.commands) fleet.command(c);
-      for (const auto& a : now.reanchors) fleet.reanchor(a);
-      if (fleet.started() != was_started) {
+    twins.start();
+    bool was_started = false;
+    while (!ctx.stop().stop_requested() && !twins.finished()) {
+      if (!was_started && twins.started()) {
         was_started = true;
         ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
-        next = std::chrono::steady_clock::now();
       }
-      if (!fleet.started()) {
-        // Nothing to fly yet: wait for the database without spinning.
-        ctx.stop().wait_for(std::chrono::milliseconds(20));
-        continue;
-      }
-      fleet.step(vdt::runtime::wall_clock_ns());
-      if (config.duration_s > 0 && fleet.time_s() >= config.duration_s) break;
-      if (!config.lockstep) {
-        next += period;
-        const auto t = std::chrono::steady_clock::now();
-        // Far behind (a stall of the machine): start again from now rather than racing to catch up. One stall
-        // is logged; only repeated stalls make the twin DEGRADED, which stops the D2P gateway forwarding it.
-        if (t > next + std::max<std::chrono::steady_clock::duration>(10 * period, std::chrono::milliseconds(100))) {
-          ++overruns;
-          recent_overruns.push_back(t);
-          while (!recent_overruns.empty() && t - recent_overruns.front() > std::chrono::seconds(10))
-            recent_overruns.pop_front();
-          ctx.log().warn("twin.overrun", {{"behind_ms", std::chrono::duration<double, std::milli>(t - next).count()},
-                                          {"total", overruns}});
-          if (recent_overruns.size() >= 3)
-            ctx.set_health(msg::SERVICE_STATE_DEGRADED, "the twin could not keep up with the wall clock (" +
-                                                            std::to_string(recent_overruns.size()) + " stalls in 10 s)");
-          next = t;
-        } else if (!recent_overruns.empty() && t - recent_overruns.back() > std::chrono::seconds(10)) {
-          recent_overruns.clear();
-          ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
-        }
-        std::this_thread::sleep_until(next);
-      }
+      ctx.stop().wait_for(std::chrono::milliseconds(was_started ? 100 : 20));
     }
+    twins.stop();
+    // The run's figures, for operators and for bench/fleet (which reads this line).
+    std::uint64_t stalls = 0, missed = 0, late_steps = 0, rounds = 0;
+    vdt::twin::LatenessHistogram lateness;
+    for (const auto& w : twins.stats()) {
+      stalls += w.stalls;
+      missed += w.missed_deadlines;
+      late_steps += w.late_steps;
+      rounds += w.state_rounds;
+      lateness.merge(w.state_lateness);
+    }
+    ctx.log().info("twins.stopped", {{"workers", twins.workers()},
+                                     {"state_rounds", rounds},
+                                     {"stalls", stalls},
+                                     {"missed_deadlines", missed},
+                                     {"late_control_steps", late_steps},
+                                     {"state_lateness_p99_ms", static_cast<double>(lateness.quantile_ns(0.99)) * 1e-6},
+                                     {"state_lateness_max_ms", static_cast<double>(lateness.max_ns()) * 1e-6}});
     return 0;
   };
   return vdt::runtime::run_service(argc, argv, service);

@@ -29,5 +29,6 @@ void register_report(CLI::App& root, Shared& shared);
 void register_fly(CLI::App& root, Shared& shared);
 void register_fault(CLI::App& root, Shared& shared);
 void register_aerodb(CLI::App& root, Shared& shared);
+void register_signing(CLI::App& root, Shared& shared);
 
 }  // namespace vdt::cli

@@ -1,7 +1,10 @@
-// vdt echo TOPIC: every sample as one JSON line, optionally only one vehicle's.
+// vdt echo TOPIC: every sample as one JSON line, optionally only one vehicle's. With --vehicle on a topic whose
+// type has a vehicle_id the reader is content-filtered (services/bus FilteredReader), so watching one aircraft
+// of a fleet takes one aircraft's samples, not the fleet's; other topics are filtered here, on the JSON.
 #include <atomic>
 
 #include "commands.hpp"
+#include "vdt/bus/filtered_reader.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/msg/json.hpp"
 
@@ -16,12 +19,29 @@ struct EchoOptions {
   bool meta = false;
 };
 
+// Until --count samples were printed, --timeout passed or the user stopped it.
+template <class T>
+int wait_until_done(const bus::Topic<T>& topic, const EchoOptions& o, Shared& shared, const std::atomic<uint64_t>& printed) {
+  const auto start = std::chrono::steady_clock::now();
+  while (!shared.stop.stop_requested()) {
+    shared.stop.wait_for(std::chrono::milliseconds(50));
+    if (o.timeout_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o.timeout_s))
+      break;
+  }
+  if (o.count && printed.load() < o.count) {
+    std::cerr << "vdt echo: got " << printed.load() << " of " << o.count << " samples on " << topic.name
+              << " before the timeout\n";
+    return kExitTimeout;
+  }
+  return 0;
+}
+
 template <class T>
 int echo(const bus::Topic<T>& topic, const EchoOptions& o, Shared& shared) {
   auto participant = join_bus(shared.bus, "echo");
   LinePrinter out;
   std::atomic<uint64_t> printed{0};
-  bus::Reader<T> reader(participant, topic, [&](const T& sample, const bus::SampleMeta& meta) {
+  auto on_sample = [&](const T& sample, const bus::SampleMeta& meta) {
     if (!meta.valid_data) return;
     if (o.count && printed.load() >= o.count) return;
     msg::Json data = msg::to_json(sample);
@@ -36,19 +56,15 @@ int echo(const bus::Topic<T>& topic, const EchoOptions& o, Shared& shared) {
       out.print(data.dump());
     }
     if (o.count && printed.fetch_add(1) + 1 >= o.count) shared.stop.request_stop();
-  });
-  const auto start = std::chrono::steady_clock::now();
-  while (!shared.stop.stop_requested()) {
-    shared.stop.wait_for(std::chrono::milliseconds(50));
-    if (o.timeout_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o.timeout_s))
-      break;
+  };
+  if constexpr (bus::HasVehicleId<T>) {
+    if (!o.vehicle.empty()) {
+      bus::FilteredReader<T> reader(participant, topic, {o.vehicle}, on_sample);
+      return wait_until_done(topic, o, shared, printed);
+    }
   }
-  if (o.count && printed.load() < o.count) {
-    std::cerr << "vdt echo: got " << printed.load() << " of " << o.count << " samples on " << topic.name
-              << " before the timeout\n";
-    return kExitTimeout;
-  }
-  return 0;
+  bus::Reader<T> reader(participant, topic, on_sample);
+  return wait_until_done(topic, o, shared, printed);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   vdt::cli::register_fly(cli, shared);
   vdt::cli::register_fault(cli, shared);
   vdt::cli::register_aerodb(cli, shared);
+  vdt::cli::register_signing(cli, shared);
   return vdt::app::run_guarded("vdt", [&]() -> int {
     try {
       cli.parse(argc, argv);

@@ -1,6 +1,8 @@
 #include "sim_config.hpp"
 
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace vdt::vehicle_sim {
 
@@ -46,6 +48,8 @@ void read_signing(const config::Node& n, VehicleSimConfig& c) {
   c.signing_key_file = n.get_path("key_file");
   c.signing_required = mode == "required";
   c.signing_link_id = static_cast<std::uint8_t>(n.get_in("link_id", 0, 255, 0));
+  // PX4 takes SETUP_SIGNING (and unsigned frames) on USB only; here the GCS link can stand for that cable.
+  c.signing_trusted_gcs = n.get_choice("trusted_link", {"none", "gcs"}, "none") == "gcs";
 }
 
 void read_noise(const config::Node& n, VehicleSimConfig& c) {
@@ -103,9 +107,121 @@ VehicleSimConfig read_vehicle_sim_config(const config::Node& root) {
   if (auto i = n.find("initial")) {
     c.initial_soc = i->get_in("state_of_charge", 0.05, 1.0, c.initial_soc);
     c.initial_heading_rad = i->get_degrees("heading_deg", -180.0, 360.0, c.initial_heading_rad);
+    if (i->has("position_ned_m")) c.initial_position_ned = vector3(*i, "position_ned_m", 5000.0);
   }
   c.noise.validate();
   return c;
+}
+
+namespace {
+
+InstancesConfig read_instances(const config::Node& n) {
+  InstancesConfig c;
+  c.count = static_cast<int>(n.get_in("count", 1, 250, c.count));
+  c.sysid_step = static_cast<int>(n.get_in("sysid_step", 0, 254, c.sysid_step));
+  c.port_step = static_cast<int>(n.get_in("port_step", 1, 1000, c.port_step));
+  c.shared_link = n.get<bool>("shared_link", c.shared_link);
+  if (n.has("spawn_step_ned_m")) c.spawn_step_ned = vector3(n, "spawn_step_ned_m", 1000.0);
+  return c;
+}
+
+InstanceOverride read_override(const config::Node& e, const VehicleSimConfig& base) {
+  InstanceOverride o;
+  o.instance = static_cast<int>(e.get_in("instance", 0, 249));
+  if (auto p = e.find("px4")) {
+    o.px4 = px4sim::load_px4_params(*p, base.px4);
+    o.sysid_given = p->has("MAV_SYS_ID");
+  }
+  if (auto s = e.find("signing")) {
+    VehicleSimConfig tmp;
+    read_signing(*s, tmp);
+    o.signing_off = !tmp.signing_key_file;
+    o.signing_key_file = tmp.signing_key_file;
+    o.signing_required = tmp.signing_required;
+    o.signing_link_id = tmp.signing_link_id;
+  }
+  if (auto i = e.find("initial")) {
+    if (i->has("position_ned_m")) o.initial_position_ned = vector3(*i, "position_ned_m", 5000.0);
+  }
+  return o;
+}
+
+}  // namespace
+
+FleetConfig read_fleet_config(const config::Node& root) {
+  FleetConfig f;
+  f.base = read_vehicle_sim_config(root);
+  const auto top = root.find("vehicle_sim");
+  if (!top) return f;
+  if (auto i = top->find("instances")) f.instances = read_instances(*i);
+  if (auto v = top->find("vehicles")) {
+    for (const auto& e : v->elements()) {
+      InstanceOverride o = read_override(e, f.base);
+      for (const auto& earlier : f.overrides)
+        if (earlier.instance == o.instance) e.child("instance").fail("instance " + std::to_string(o.instance) + " is listed twice");
+      f.overrides.push_back(std::move(o));
+    }
+  }
+  try {
+    validate_instances(f);
+  } catch (const std::invalid_argument& why) {
+    (top->has("instances") ? top->child("instances") : *top).fail(why.what());
+  }
+  return f;
+}
+
+VehicleSimConfig instance_config(const FleetConfig& fleet, int i) {
+  if (i < 0 || i >= fleet.instances.count) throw std::invalid_argument("instance " + std::to_string(i) + " out of range");
+  const InstancesConfig& in = fleet.instances;
+  VehicleSimConfig c = fleet.base;
+  auto offset_port = [&](std::uint16_t base, const char* which) -> std::uint16_t {
+    if (base == 0 || in.shared_link) return base;  // any free port each, or the one shared port
+    const long p = static_cast<long>(base) + static_cast<long>(i) * in.port_step;
+    if (p > 65535)
+      throw std::invalid_argument(std::string("instance ") + std::to_string(i) + "'s " + which + " port " +
+                                  std::to_string(p) + " is past 65535 (lower the count or the base port)");
+    return static_cast<std::uint16_t>(p);
+  };
+  c.bind.port = offset_port(c.bind.port, "offboard");
+  if (c.gcs_bind) c.gcs_bind->port = offset_port(c.gcs_bind->port, "gcs");
+  const InstanceOverride* o = nullptr;
+  for (const auto& x : fleet.overrides)
+    if (x.instance == i) o = &x;
+  if (o && o->px4) c.px4 = *o->px4;
+  if (!(o && o->sysid_given)) {
+    const int sysid = static_cast<int>(fleet.base.px4.sysid) + i * in.sysid_step;
+    if (sysid > 255)
+      throw std::invalid_argument("instance " + std::to_string(i) + "'s MAV_SYS_ID " + std::to_string(sysid) +
+                                  " is past 255 (lower the count, sysid_step or MAV_SYS_ID)");
+    c.px4.sysid = static_cast<std::uint8_t>(sysid);
+  }
+  c.initial_position_ned = fleet.base.initial_position_ned + static_cast<double>(i) * in.spawn_step_ned;
+  c.noise.seed = fleet.base.noise.seed + static_cast<std::uint32_t>(i);  // independent sensors per aircraft
+  if (c.wind.turbulence) c.wind.turbulence->seed += static_cast<std::uint32_t>(i);
+  if (o) {
+    if (o->initial_position_ned) c.initial_position_ned = *o->initial_position_ned;
+    if (o->signing_off) {
+      c.signing_key_file.reset();
+      c.signing_required = false;
+    } else if (o->signing_key_file) {
+      c.signing_key_file = o->signing_key_file;
+      c.signing_required = *o->signing_required;
+      c.signing_link_id = *o->signing_link_id;
+    }
+  }
+  return c;
+}
+
+void validate_instances(const FleetConfig& fleet) {
+  std::vector<int> sysids;
+  for (int i = 0; i < fleet.instances.count; ++i) {
+    const int id = instance_config(fleet, i).px4.sysid;
+    for (std::size_t k = 0; k < sysids.size(); ++k)
+      if (sysids[k] == id)
+        throw std::invalid_argument("instances " + std::to_string(k) + " and " + std::to_string(i) +
+                                    " would both be MAV_SYS_ID " + std::to_string(id));
+    sysids.push_back(id);
+  }
 }
 
 }  // namespace vdt::vehicle_sim

@@ -7,10 +7,14 @@ namespace vdt::vehicle_sim {
 
 namespace {
 
-std::unique_ptr<vehicle::Simulator> make_simulator(const VehicleSimConfig& c, const vehicle::Kp2Parameters& params) {
-  vehicle::Kp2Model model(params, vehicle::load_default_kp2_aerodb());
+// The AeroDB is read-only and shared by every aircraft of the process (loading it takes a good half second).
+std::unique_ptr<vehicle::Simulator> make_simulator(const VehicleSimConfig& c, const vehicle::Kp2Parameters& params,
+                                                   std::shared_ptr<const aero::AeroDb> aerodb) {
+  vehicle::Kp2Model model(params, aerodb ? std::move(aerodb) : vehicle::load_default_kp2_aerodb());
   dynamics::RigidBodyState body = model.resting_on_ground(0.0);
   body.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(c.initial_heading_rad, Eigen::Vector3d::UnitZ()));
+  body.position_ned.x() = c.initial_position_ned.x();  // an instance's spawn point in the shared local frame
+  body.position_ned.y() = c.initial_position_ned.y();
   const Eigen::VectorXd x0 = model.make_state(body, c.initial_soc, std::numbers::pi / 2);
   vehicle::SimulatorOptions options;
   if (c.wind.turbulence || c.wind.steady_ned.norm() > 0.0) options.wind = c.wind;
@@ -21,10 +25,10 @@ std::unique_ptr<vehicle::Simulator> make_simulator(const VehicleSimConfig& c, co
 
 VehicleLoop::VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Parameters& params,
                          const control::ControlGains& gains, const std::optional<px4sim::SigningOptions>& signing,
-                         std::size_t links)
+                         std::size_t links, std::shared_ptr<const aero::AeroDb> aerodb)
     : config_(config),
       dt_(1.0 / config.physics_rate_hz),
-      sim_(make_simulator(config, params)),
+      sim_(make_simulator(config, params, std::move(aerodb))),
       autopilot_(px4sim::gains_with_limits(gains, config.px4), params.propulsion),
       commander_(config.px4, autopilot_),
       noise_(config.noise),
@@ -32,6 +36,7 @@ VehicleLoop::VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Param
   for (std::size_t i = 0; i < std::max<std::size_t>(links, 1); ++i) {
     links_.push_back(std::make_unique<Link>(commander_, signing, config.telemetry_latency_s));
   }
+  if (config.signing_trusted_gcs && links_.size() > 1) links_[1]->node.set_trusted_link(true);  // link 1: GCS
 }
 
 control::VehicleState VehicleLoop::truth() {

@@ -22,7 +22,7 @@ class VehicleLoop {
  public:
   VehicleLoop(const VehicleSimConfig& config, const vehicle::Kp2Parameters& params,
               const control::ControlGains& gains, const std::optional<px4sim::SigningOptions>& signing,
-              std::size_t links = 1);
+              std::size_t links = 1, std::shared_ptr<const aero::AeroDb> aerodb = nullptr);  // none: the KP-2's
 
   // A datagram from a link's peer, handled at the current simulated time.
   void receive(std::size_t link, std::span<const std::uint8_t> datagram);

@@ -59,7 +59,8 @@ class Fleet {
   void select(const msg::AeroDbSelection& selection);
   void command(const msg::OperatorCommand& command);
   void reanchor(const msg::VehicleState& aircraft);
-  // One control period; states go out on the state-rate grid, stamped `stamp_ns`. Nothing before start.
+  // One control period; states go out on the state-rate grid (every state period of simulated time, the first
+  // after one period), stamped `stamp_ns`: the instant the step reaches. Nothing before start.
   void step(std::int64_t stamp_ns);
 
   bool started() const noexcept { return !twins_.empty(); }
@@ -78,7 +79,7 @@ class Fleet {
   FleetOutput& out_;
   double dt_, state_period_;
   std::uint64_t tick_ = 0;
-  double next_state_time_ = 0.0;
+  double next_state_time_;  // the first state after one state period, so every state falls on the grid
   std::uint32_t state_sequence_ = 0;
   std::map<std::string, VerifiedAeroDb> databases_;
   std::string active_id_;

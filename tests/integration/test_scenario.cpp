@@ -65,6 +65,18 @@ void expect_stopped_cleanly(const std::string& out, std::initializer_list<const 
     EXPECT_NE(out.find(std::string(part) + " stopped cleanly"), std::string::npos) << part << "\n" << out;
 }
 
+// A twin that went silent (killed or frozen), on the fault's figures: Hold accepted within COM_OF_LOSS_T
+// (1.0 s) + the 0.5 s margin and shown by the 1 Hz HEARTBEAT, commanded at the gateway's own 0.3 s threshold
+// and not before, no setpoint after the newest state went stale.
+void expect_hold_for_a_silent_twin(const nlohmann::json& f) {
+  ASSERT_FALSE(f["hold_accepted_after_kill_s"].is_null()) << f.dump(2);
+  EXPECT_LE(f["hold_accepted_after_kill_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
+  EXPECT_LE(f["hold_shown_after_kill_s"].get<double>(), 1.0 + 0.5 + 1.0) << "a 1 Hz HEARTBEAT confirms it";
+  EXPECT_GE(f["hold_commanded_after_last_twin_state_s"].get<double>(), 0.3 - 0.034);
+  EXPECT_EQ(f["setpoints_after_stale"].get<int>(), 0);
+  EXPECT_LE(f["last_setpoint_after_last_twin_state_s"].get<double>(), 0.3 + 0.02);
+}
+
 class ScenarioTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -176,15 +188,34 @@ TEST_F(ScenarioTest, TwinKilledMidFlightHoldsTheAircraftAndNothingStaleReachesIt
   ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
   const auto& f = summary["faults"][0];
   std::cout << "twin killed: " << f.dump() << "\n";
-  ASSERT_FALSE(f["hold_accepted_after_kill_s"].is_null()) << f.dump(2);
-  EXPECT_LE(f["hold_accepted_after_kill_s"].get<double>(), 1.0 + 0.5) << f.dump(2);
-  EXPECT_LE(f["hold_shown_after_kill_s"].get<double>(), 1.0 + 0.5 + 1.0) << "a 1 Hz HEARTBEAT confirms it";
-  // The gateway's own threshold: Hold once the newest state is older than 0.3 s, not before.
-  EXPECT_GE(f["hold_commanded_after_last_twin_state_s"].get<double>(), 0.3 - 0.034);
-  EXPECT_EQ(f["setpoints_after_stale"].get<int>(), 0);
-  EXPECT_LE(f["last_setpoint_after_last_twin_state_s"].get<double>(), 0.3 + 0.02);
+  expect_hold_for_a_silent_twin(f);
   EXPECT_NE(r.out.find("flight-dynamics was killed by the scenario"), std::string::npos) << r.out;
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "aerodb-service", "vehicle-sim"});
+}
+
+// The twin stands still (SIGSTOP 3 s, longer than the stream's liveliness lease), then goes on: while it stands
+// still the loop acts as for a dead twin, and after SIGCONT its states flow again but the gateway waits for an
+// ENGAGE; engaged again, the aircraft follows the twin east and lands with it.
+TEST_F(ScenarioTest, FrozenTwinHoldsTheAircraftAndOnlyAnEngageTakesItBack) {
+  vdt::testing::RunResult r;
+  const auto summary = run_fault_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 3}\n"
+      "    - {name: twin-stands-still, kind: freeze_twin, duration_s: 3}\n"
+      "    - {name: engage-again, kind: engage, duration_s: 30}\n"
+      "    - {name: east, kind: velocity, velocity_ned_mps: [0, 3, 0], duration_s: 3}\n"
+      "    - {name: land, kind: land, duration_s: 25}\n",
+      r);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
+  const auto& f = summary["faults"][0];
+  std::cout << "twin frozen: " << f.dump() << "\n";
+  EXPECT_EQ(f["fault"], "freeze_twin");
+  expect_hold_for_a_silent_twin(f);
+  ASSERT_FALSE(f["twin_resumed_after_s"].is_null()) << f.dump(2);
+  EXPECT_LE(f["twin_resumed_after_s"].get<double>(), 5.0);
+  EXPECT_FALSE(f["engaged_without_engage"].get<bool>());
+  EXPECT_NE(r.out.find("engaged again"), std::string::npos) << r.out;
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
 }
 
 // First a poor radio for 4 s (20 % of the datagrams lost each way, 50 to 150 ms added, so they also overtake
@@ -290,7 +321,7 @@ TEST_F(ScenarioTest, ShippedScenariosAreValid) {
     EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.out << r.err;
     ++checked;
   }
-  EXPECT_GE(checked, 4) << "square, twin-kill, link-loss, gateway-crash";
+  EXPECT_GE(checked, 5) << "square, twin-kill, twin-freeze, link-loss, gateway-crash";
 }
 
 TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {

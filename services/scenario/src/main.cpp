@@ -4,6 +4,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "fleet_runner.hpp"
 #include "runner.hpp"
 
 namespace sc = vdt::scenario;
@@ -12,13 +13,20 @@ namespace fs = std::filesystem;
 int main(int argc, char** argv) {
   std::optional<sc::ScenarioConfig> config;
   std::string output_dir;
+  std::optional<int> fleet_count;
   vdt::runtime::ServiceDefinition service;
   service.name = "scenario";
   service.description = "vdt-scenario: runs the tele-operation scenario end to end and writes its report";
   service.add_options = [&](CLI::App& cli) {
     cli.add_option("--output-dir", output_dir, "run directory (default: runs/scenario-<date>-<time>)");
+    cli.add_option("--fleet", fleet_count, "a fleet scenario: fly this many vehicles (overrides scenario.fleet.count)")
+        ->check(CLI::Range(1, 100));
   };
-  service.configure = [&](const vdt::config::Node& root) { config = sc::read_scenario(root); };
+  service.configure = [&](const vdt::config::Node& root) {
+    config = sc::read_scenario(root);
+    if (fleet_count && !config->fleet) root.child("scenario").fail("--fleet needs a fleet scenario (a fleet: section)");
+    if (fleet_count) config->fleet->count = *fleet_count;
+  };
   service.run = [&](vdt::runtime::ServiceContext& ctx) {
     fs::path dir = output_dir;
     if (dir.empty()) {
@@ -27,7 +35,18 @@ int main(int argc, char** argv) {
       std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
       dir = fs::path("runs") / (std::string("scenario-") + stamp);
     }
-    sc::Runner runner(ctx, *config, fs::absolute(dir), fs::canonical("/proc/self/exe").parent_path());
+    const fs::path bin = fs::canonical("/proc/self/exe").parent_path();
+    if (config->fleet) {
+      sc::FleetRunner fleet(ctx, *config, fs::absolute(dir), bin);
+      try {
+        return fleet.run();
+      } catch (const std::exception& e) {
+        fleet.say(std::string("FAILED: ") + e.what());
+        fleet.stop_all();
+        return 1;
+      }
+    }
+    sc::Runner runner(ctx, *config, fs::absolute(dir), bin);
     try {
       return runner.run();
     } catch (const std::exception& e) {

@@ -11,12 +11,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-// A measured value for the Markdown summary: decimals fixed for a reader, "n/a" where nothing was measured.
-std::string shown(const nlohmann::json& v, int digits = 3) {
-  if (v.is_number_float()) return fixed(v.get<double>(), digits);
-  if (v.is_null()) return "n/a";
-  return v.is_string() ? v.get<std::string>() : v.dump();
-}
 }  // namespace
 
 void Runner::write_report(const nlohmann::json& measured) {
@@ -25,6 +19,14 @@ void Runner::write_report(const nlohmann::json& measured) {
   j["run_dir"] = run_dir_.string();
   j["measured"] = measured;
   j["faults"] = faults_;
+  if (cfg_.vr_renderer_config) {
+    int frames = 0;
+    if (fs::exists(run_dir_ / "frames"))
+      for (const auto& e : fs::directory_iterator(run_dir_ / "frames"))
+        if (e.path().extension() == ".jpg" || e.path().extension() == ".jpeg") ++frames;
+    j["vr_renderer"] = {{"frames_dir", (run_dir_ / "frames").string()}, {"frames_saved", frames}};
+    if (frames == 0) failures_.push_back("the vr-renderer saved no frame in " + (run_dir_ / "frames").string());
+  }
   fs::path recording;
   if (fs::exists(run_dir_ / "recording"))
     for (const auto& e : fs::directory_iterator(run_dir_ / "recording"))
@@ -71,6 +73,9 @@ void Runner::write_report(const nlohmann::json& measured) {
       if (k != "step" && k != "fault") md << "| " << k << " | " << shown(v) << " |\n";
     md << "\n";
   }
+  if (j.contains("vr_renderer"))
+    md << "vr-renderer: " << j["vr_renderer"]["frames_saved"] << " frame(s) in "
+       << j["vr_renderer"]["frames_dir"].get<std::string>() << "\n\n";
   md << "Plots (twin against aircraft): " << (run_dir_ / "report").string() << "\n\n"
      << (failures_.empty() ? "All parts ran and stopped cleanly.\n" : "Failures:\n");
   for (const auto& f : failures_) md << "- " << f << "\n";

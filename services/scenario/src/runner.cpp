@@ -1,4 +1,5 @@
 #include "runner.hpp"
+#include "signing_setup.hpp"
 #include "text.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -17,18 +18,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-StateSample sample_of(const msg::VehicleState& s) {
-  const auto& p = s.position_ned_m();
-  const auto& v = s.velocity_ned_mps();
-  return {s.stamp_ns(), {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}};
-}
 }  // namespace
 
 Runner::Runner(runtime::ServiceContext& ctx, const ScenarioConfig& cfg, fs::path run_dir, fs::path bin_dir)
@@ -65,7 +54,9 @@ bool Runner::all_alive() {
 }
 
 int Runner::start_vehicle_sim() {
-  auto& sim = start("vehicle-sim", {"--config", cfg_.vehicle_sim_config.string(), "--port", std::to_string(cfg_.aircraft_port)});
+  const fs::path sim_config = cfg_.signing ? write_signed_vehicle_sim_config(cfg_.vehicle_sim_config, run_dir_, cfg_.vehicle_id)
+                                           : cfg_.vehicle_sim_config;
+  auto& sim = start("vehicle-sim", {"--config", sim_config.string(), "--port", std::to_string(cfg_.aircraft_port)});
   int port = -1;
   const std::regex re(R"(link\.open.*port[=":]+\s*(\d+))");
   wait_until(
@@ -82,7 +73,10 @@ int Runner::start_vehicle_sim() {
 fs::path Runner::gateway_config_for(int port) {
   YAML::Node root = YAML::LoadFile(cfg_.gateway_config.string());
   for (auto v : root["d2p_gateway"]["vehicles"])
-    if (v["vehicle_id"].as<std::string>() == cfg_.vehicle_id) v["aircraft"]["port"] = port;
+    if (v["vehicle_id"].as<std::string>() == cfg_.vehicle_id) {
+      v["aircraft"]["port"] = port;
+      if (cfg_.signing) sign_gateway_vehicle(v, run_dir_, cfg_.vehicle_id);
+    }
   const auto out = run_dir_ / "d2p-gateway.yaml";
   std::ofstream(out) << "# made by vdt-scenario from " << cfg_.gateway_config.string() << "\n" << root << "\n";
   return out;
@@ -90,19 +84,7 @@ fs::path Runner::gateway_config_for(int port) {
 
 std::string Runner::not_running(const std::vector<std::pair<std::string, pid_t>>& services) {
   std::lock_guard lock(obs_.mutex);
-  std::string missing;
-  for (const auto& [name, pid] : services) {
-    auto it = obs_.health.find(name);
-    std::string state;
-    if (it == obs_.health.end() || it->second.first != pid)
-      state = "never heard on the bus";
-    else if (it->second.second != msg::SERVICE_STATE_RUNNING)
-      state = std::string(msg::reflect::enum_name(it->second.second));
-    else
-      continue;
-    missing += (missing.empty() ? "" : ", ") + name + " (pid " + std::to_string(pid) + ") " + state;
-  }
-  return missing;
+  return not_running_in(obs_.health, services);
 }
 
 msg::EngagementState Runner::engagement() {
@@ -205,25 +187,7 @@ void Runner::disengage_at_end() {
 }
 
 void Runner::stop_all() {
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
-    auto& c = **it;
-    if (c.killed_as_fault()) {
-      say(c.name() + " was killed by the scenario (fault)");
-      continue;
-    }
-    const bool was_running = c.running();
-    auto rc = c.stop(std::chrono::milliseconds(static_cast<int64_t>(cfg_.stop_timeout_s * 1000)));
-    if (!rc) {
-      failures_.push_back(c.name() + " did not stop within " + number(cfg_.stop_timeout_s) + " s (killed)");
-      continue;
-    }
-    if (*rc != 0) {
-      failures_.push_back(c.name() + " exited with " + std::to_string(*rc) + " (log " + c.log_file().string() + ")");
-      say(c.name() + " exited with " + std::to_string(*rc));
-    } else if (was_running) {
-      say(c.name() + " stopped cleanly");
-    }
-  }
+  stop_children(children_, cfg_.stop_timeout_s, failures_, [this](const std::string& line) { say(line); });
 }
 
 int Runner::run() {
@@ -294,8 +258,13 @@ int Runner::run() {
   auto& fd = start("flight-dynamics", {"--config", cfg_.flight_dynamics_config.string()});
   auto& gw = start("d2p-gateway", {"--config", gateway_config_.string()});
   auto& rec = start("recorder", {"--config", cfg_.recorder_config.string(), "--output-dir", (run_dir_ / "recording").string()});
-  const std::vector<std::pair<std::string, pid_t>> services{
+  std::vector<std::pair<std::string, pid_t>> services{
       {"aerodb-service", aerodb.pid()}, {"flight-dynamics", fd.pid()}, {"d2p-gateway", gw.pid()}, {"recorder", rec.pid()}};
+  if (cfg_.vr_renderer_config) {  // the view attached: it keeps a few frames of the flight (issue 14)
+    auto& vr = start("vr-renderer", {"--config", cfg_.vr_renderer_config->string(), "--port", "0", "--save-frames",
+                                     (run_dir_ / "frames").string(), "--save-max", std::to_string(cfg_.renderer_frames)});
+    services.emplace_back("vr-renderer", vr.pid());
+  }
 
   bool ready = wait_until([&] { return not_running(services).empty(); }, cfg_.health_timeout_s,
                           "every service to report RUNNING", [&] { return not_running(services); });

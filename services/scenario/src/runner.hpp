@@ -20,6 +20,7 @@
 #include "faults.hpp"
 #include "link_relay.hpp"
 #include "metrics.hpp"
+#include "run_helpers.hpp"
 #include "scenario_config.hpp"
 #include "text.hpp"
 #include "vdt/bus/writer.hpp"
@@ -77,6 +78,7 @@ class Runner {
   void run_operator_step(bus::Writer<msg::OperatorCommand>& commands, const Step& st);
   std::optional<int64_t> kill_part(const std::string& name, const Step& st);
   void kill_twin(const Step& st);
+  void freeze_twin(const Step& st);  // freeze_step.cpp
   void kill_gateway(const Step& st);
   std::optional<GatewayRestart> restart_gateway(const std::string& step);
   void cut_link(const Step& st);
@@ -103,26 +105,10 @@ class Runner {
   std::chrono::steady_clock::time_point t0_, last_progress_;
 };
 
-// Polls `pred` every 20 ms; false (with the failure named) if a part died, a signal came or time ran out.
 template <class Pred>
 bool Runner::wait_until(Pred pred, double timeout_s, const std::string& what,
                         const std::function<std::string()>& why_not) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!pred()) {
-    if (!all_alive()) return false;
-    if (ctx_.stop().stop_requested()) {
-      failures_.push_back("stopped by a signal while waiting for " + what);
-      return false;
-    }
-    if (std::chrono::steady_clock::now() > end) {
-      const std::string missing = why_not ? why_not() : std::string();
-      failures_.push_back("timed out after " + number(timeout_s) + " s waiting for " + what +
-                          (missing.empty() ? "" : ": " + missing));
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
+  return poll_until(pred, [this] { return all_alive(); }, ctx_.stop(), timeout_s, what, why_not, failures_);
 }
 
 }  // namespace vdt::scenario

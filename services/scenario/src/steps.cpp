@@ -13,12 +13,13 @@ bool is_operator_step(StepKind k) {
 }
 }  // namespace
 
-void Runner::send_operator_command(bus::Writer<msg::OperatorCommand>& commands, const Step& st) {
+msg::OperatorCommand operator_command(const std::string& vehicle_id, uint32_t sequence, const std::string& operator_id,
+                                      const Step& st, int64_t stamp_ns) {
   msg::OperatorCommand c;
-  c.vehicle_id(cfg_.vehicle_id);
-  c.sequence_number(++op_sequence_);
-  c.stamp_ns(wall_clock_ns());
-  c.operator_id(cfg_.operator_id);
+  c.vehicle_id(vehicle_id);
+  c.sequence_number(sequence);
+  c.stamp_ns(stamp_ns);
+  c.operator_id(operator_id);
   c.yaw_mode(msg::YAW_MODE_HOLD);
   switch (st.kind) {
     case StepKind::Takeoff:
@@ -34,7 +35,31 @@ void Runner::send_operator_command(bus::Writer<msg::OperatorCommand>& commands, 
     case StepKind::Land: c.kind(msg::COMMAND_KIND_LAND); break;
     default: c.kind(msg::COMMAND_KIND_HOLD); break;
   }
-  if (!commands.write(c)) failures_.push_back("operator command " + std::to_string(op_sequence_) + " not written");
+  return c;
+}
+
+std::string not_running_in(const std::map<std::string, std::pair<int32_t, msg::ServiceState>>& health,
+                           const std::vector<std::pair<std::string, pid_t>>& services, bool degraded_ok) {
+  std::string missing;
+  for (const auto& [name, pid] : services) {
+    auto it = health.find(name);
+    std::string state;
+    if (it == health.end() || it->second.first != pid)
+      state = "never heard on the bus";
+    else if (it->second.second != msg::SERVICE_STATE_RUNNING &&
+             !(degraded_ok && it->second.second == msg::SERVICE_STATE_DEGRADED))
+      state = std::string(msg::reflect::enum_name(it->second.second));
+    else
+      continue;
+    missing += (missing.empty() ? "" : ", ") + name + " (pid " + std::to_string(pid) + ") " + state;
+  }
+  return missing;
+}
+
+void Runner::send_operator_command(bus::Writer<msg::OperatorCommand>& commands, const Step& st) {
+  ++op_sequence_;
+  if (!commands.write(operator_command(cfg_.vehicle_id, op_sequence_, cfg_.operator_id, st, wall_clock_ns())))
+    failures_.push_back("operator command " + std::to_string(op_sequence_) + " not written");
 }
 
 // Sleeps `seconds` with a progress line per second; false if a part died or a signal came.
@@ -273,6 +298,10 @@ void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
       case StepKind::LinkOutage:
         faulted = true;
         cut_link(st);
+        break;
+      case StepKind::FreezeTwin:
+        faulted = true;
+        freeze_twin(st);
         break;
       case StepKind::LinkDegrade: degrade_link(st); break;
       default: run_operator_step(commands, st); break;

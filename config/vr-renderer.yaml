@@ -5,6 +5,10 @@ vr_renderer:
   geometry_file: vehicles/kp2-geometry.yaml   # the KP-2's shape (relative to this file)
   egl_platform: auto        # auto: a GPU EGL device if there is one, else Mesa surfaceless (llvmpipe) | device | surfaceless
   rate_hz: 30
+  frame_trigger: twin_arrival   # twin_arrival: a due frame is drawn as soon as a fresh twin state arrives | timer
+  arrival_grace_ms: 15      # twin_arrival: without a fresh state by due + this, the timer draws the frame
+  overlap_stages: true      # draw frame k+1 while frame k gets its HUD and JPEG on a second thread
+  max_head_pose_rate_hz: 150   # headset poses a page may send per second (more are refused)
   viewpoint: chase          # chase | cockpit | ground | top (the page switches it live)
   stereo: false             # true: two eyes side by side, eye_width x eye_height each
   width: 1280

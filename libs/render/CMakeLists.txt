@@ -14,6 +14,7 @@ vdt_add_library(vdt_render
     src/gl_context.cpp
     src/scene_renderer.cpp
     src/frame_pipeline.cpp
+    src/overlapped_pipeline.cpp
   DEPS vdt::geometry Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE_DEPS PkgConfig::EGL PkgConfig::GLESV2 PkgConfig::TURBOJPEG)
 target_include_directories(vdt_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -4,6 +4,7 @@
 // harness must act (stopping the twin), and ends with one "RESULT <json>" line. Exit 77: no Chromium here.
 //   node console_e2e.mjs --url http://127.0.0.1:PORT/ --out DIR [--presses N] [--xr]
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import readline from 'node:readline';
 
@@ -25,11 +26,13 @@ const step = (s) => console.log(`STEP ${s}`);
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s.length ? s[Math.min(s.length - 1, Math.floor(q * s.length))] : null; };
 
+// A fresh profile per run: a Chromium orphaned by a killed run keeps its profile locked.
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'vdt-console-e2e-'));
 const browser = await puppeteer.launch({
   executablePath: chromium,
   headless: true,
   args: ['--no-sandbox', '--disable-dev-shm-usage', '--enable-unsafe-swiftshader', '--use-angle=swiftshader',
-         '--disable-background-timer-throttling', '--disable-renderer-backgrounding', `--user-data-dir=${path.join(out, 'profile')}`],
+         '--disable-background-timer-throttling', '--disable-renderer-backgrounding', `--user-data-dir=${profile}`],
 });
 const result = { presses: [], views: {}, ok: false };
 try {
@@ -118,6 +121,51 @@ try {
     await (await page.$('#view-canvas')).screenshot({ path: path.join(out, 'view-stereo.png') });
     result.xr = await page.evaluate(() => window.__vdt.xr);
     step('xr');
+
+    // Head tracking: the page sends the emulated headset's pose, the renderer draws the eyes with it and echoes the
+    // orientation in the frame header. Turn the headset 40 degrees to the left: the echo must follow, and the left
+    // eye's picture must change far more than it does between two frames of a still head.
+    const signature = () => page.evaluate(() => {
+      const c = document.getElementById('view-canvas');
+      const small = document.createElement('canvas');
+      small.width = 64; small.height = 64;
+      const g = small.getContext('2d', { willReadFrequently: true });
+      g.drawImage(c, 0, 40, c.width / 2, c.height - 40, 0, 0, 64, 64);  // the left eye, below the frame code
+      const d = g.getImageData(0, 0, 64, 64).data;
+      const out = [];
+      for (let i = 0; i < d.length; i += 4) out.push((d[i] + d[i + 1] + d[i + 2]) / 3);
+      return { frame: window.__vdt.stream.latestHeader.frame, gray: out };
+    });
+    const meanDiff = (a, b) => a.gray.reduce((s, v, i) => s + Math.abs(v - b.gray[i]), 0) / a.gray.length;
+    await page.waitForFunction(() => window.__vdt.xr.headEcho, { timeout: 10000 });
+    // The first stereo frames of the session are still settling (the renderer switches to stereo when the
+    // session starts): the still-head baseline is taken once they have.
+    await sleep(1500);
+    const still0 = await signature();
+    await sleep(600);
+    const still1 = await signature();
+    const yaw = 40 * Math.PI / 180;
+    await page.evaluate((q) => window.__iwer.quaternion.set(q[0], q[1], q[2], q[3]), [0, Math.sin(yaw / 2), 0, Math.cos(yaw / 2)]);
+    await page.waitForFunction((y) => {
+      const e = window.__vdt.xr.headEcho;
+      return e && Math.abs(e.orientation[1] - y) < 0.02 && window.__vdt.stream.latestHeader.head;
+    }, { timeout: 30000 }, Math.sin(yaw / 2)).catch(async (err) => {
+      const seen = await page.evaluate(async () => JSON.stringify({ xr: window.__vdt.xr, frames: window.__vdt.stream.frames, decoded: window.__vdt.stream.decoded, busy: window.__vdt.stream.busy, timeouts: window.__vdt.stream.decodeTimeouts, stage: window.__vdt.stream.stage, busyForMs: performance.now() - window.__vdt.stream.busySinceMs, timerWorks: await new Promise((r) => setTimeout(() => r(true), 100)), device: window.__iwer.quaternion,
+                                                              header: window.__vdt.stream.latestHeader?.headOrientation }));
+      throw new Error(`the turned head was not echoed: ${seen}: ${err}`);
+    });
+    await sleep(300);  // the echoing frame decoded and drawn on the canvas
+    const turned = await signature();
+    await (await page.$('#view-canvas')).screenshot({ path: path.join(out, 'view-stereo-head-turned.png') });
+    result.head = {
+      posesSent: await page.evaluate(() => window.__vdt.xr.posesSent),
+      echo: await page.evaluate(() => window.__vdt.xr.headEcho),
+      stillDiff: meanDiff(still0, still1),
+      turnedDiff: meanDiff(still1, turned),
+      frames: [still0.frame, still1.frame, turned.frame],
+      decodeTimeouts: await page.evaluate(() => window.__vdt.stream.decodeTimeouts),
+    };
+    step('head');
   }
 
   console.log('STOP_TWIN');
@@ -134,6 +182,7 @@ try {
 } finally {
   await browser.close();
   lines.close();
+  fs.rmSync(profile, { recursive: true, force: true });
 }
 delete result.latency_ms_all;
 console.log(`RESULT ${JSON.stringify(result)}`);

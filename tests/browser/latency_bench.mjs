@@ -1,7 +1,8 @@
 // The browser half of bench/render/bench_latency: in headless Chromium, collects state-to-photon latency (the
 // state stamp read from the code in each decoded frame against the page's clock) for --seconds, then presses
 // the dead-man (Space) --presses times and reports each keydown's time, and the console WebSocket's round trips
-// (the baseline of the key-to-bus figure). Prints one "RESULT <json>" line. Exit 77: no Chromium.
+// (the baseline of the key-to-bus figure), and each frame's stage stamps (renderer's from the header, page's
+// own). Prints one "RESULT <json>" line. Exit 77: no Chromium.
 //   node latency_bench.mjs --url http://127.0.0.1:PORT/ [--seconds 20] [--presses 30]
 import fs from 'node:fs';
 import os from 'node:os';
@@ -27,9 +28,12 @@ try {
   await page.setViewport({ width: 1600, height: 900 });
   await page.goto(args.url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.__vdt.stream && window.__vdt.stream.decoded > 10, { timeout: 30000 });
-  await page.evaluate(() => { window.__vdt.stream.latenciesMs.length = 0; window.__vdt.rtts.length = 0; });
+  await page.evaluate(() => {
+    window.__vdt.stream.latenciesMs.length = 0; window.__vdt.stream.breakdown.length = 0; window.__vdt.rtts.length = 0;
+  });
   await sleep(Number(args.seconds || 20) * 1000);
   result.latency_ms = await page.evaluate(() => window.__vdt.stream.latenciesMs.slice());
+  result.breakdown = await page.evaluate(() => window.__vdt.stream.breakdown.slice());
   result.frames_received = await page.evaluate(() => window.__vdt.stream.frames);
   result.frames_decoded = await page.evaluate(() => window.__vdt.stream.decoded);
   result.presses = [];

@@ -5,8 +5,11 @@
 // commands at the command rate, releasing them a HOLD and nothing after; the same with a gamepad (LB and the
 // left stick, through a scripted navigator.getGamepads); the engage confirmation sends one
 // ENGAGE; every viewpoint renders; a WebXR session under IWER's emulated headset switches the renderer to
-// side-by-side stereo and gets two views, one per eye, IPD apart; a stopped twin is shown stale. Screenshots go to <build>/browser-artefacts/.
+// side-by-side stereo and gets two views, one per eye, IPD apart, and turning the emulated headset turns the
+// rendered view (pose echoed in the frame header, picture changed); a stopped twin is shown stale. Screenshots go to <build>/browser-artefacts/.
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -112,7 +115,8 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
 
   const auto artefacts = std::filesystem::path(VDT_BINARY_DIR) / "browser-artefacts";
   std::filesystem::create_directories(artefacts);
-  std::ofstream(artefacts / "vr.yaml") << "vr_renderer:\n  width: 960\n  height: 540\n  rate_hz: 30\n";
+  // Stereo eyes of 480x540 (a 960x540 frame, like mono): the page decodes and uploads each frame in software.
+  std::ofstream(artefacts / "vr.yaml") << "vr_renderer:\n  width: 960\n  height: 540\n  eye_width: 480\n  eye_height: 540\n  rate_hz: 30\n";
   vdt::testing::ChildProcess renderer(vdt::testing::program_path("vr-renderer"),
                                       {"--config", (artefacts / "vr.yaml").string(), "--port", "0"});
   ASSERT_TRUE(renderer.wait_for_output("vr-renderer: http://127.0.0.1:", 30s)) << renderer.stderr_text();
@@ -133,7 +137,8 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
                  std::to_string(cport) + "/ --out " + artefacts.string() + " --xr < " + fifo.string()},
       {{"CHROMIUM", "/usr/bin/chromium"}});
   std::ofstream to_node(fifo);  // opens once node has opened its end
-  ASSERT_TRUE(node.wait_for_output("STOP_TWIN", 90s)) << node.stdout_text() << node.stderr_text();
+  // A deadline, not a speed target: the run takes 50-90 s, and longer when other work starves the two cores.
+  ASSERT_TRUE(node.wait_for_output("STOP_TWIN", 180s)) << node.stdout_text() << node.stderr_text();
   twin_on = false;
   to_node << "continue" << std::endl;
   const auto rc = node.wait(60s);
@@ -227,6 +232,17 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
   EXPECT_EQ(xr["viewports"][0]["width"], xr["viewports"][1]["width"]);
   EXPECT_NE(xr["viewports"][0]["x"], xr["viewports"][1]["x"]);
   EXPECT_TRUE(xr["stereoSource"].get<bool>()) << "the session must have switched the renderer to stereo";
+  // Head tracking: the turned headset's pose reached the renderer (echoed in the frame header) and changed the view
+  // more than the scene's own motion between two frames of a still head.
+  const auto& head = r["head"];
+  EXPECT_GT(head["posesSent"].get<int>(), 3);
+  EXPECT_NEAR(head["echo"]["orientation"][1].get<double>(), std::sin(20.0 * std::numbers::pi / 180), 0.02);
+  EXPECT_GT(head["turnedDiff"].get<double>(), 8.0) << head.dump();
+  // The scene keeps moving while the head is still (the twin and its trail; measured 1.8 to 6.5 against 13.9 to
+  // 15.4 for the turn), so the turn must change the eye clearly more, not by a fixed large factor.
+  EXPECT_GT(head["turnedDiff"].get<double>(), 1.5 * head["stillDiff"].get<double>()) << head.dump();
+  std::cout << "head turn: view change " << head["turnedDiff"] << " (still head " << head["stillDiff"] << "), "
+            << head["posesSent"] << " poses sent\n";
   EXPECT_TRUE(std::filesystem::exists(artefacts / "view-stereo.png"));
 
   // The stopped twin was shown stale.

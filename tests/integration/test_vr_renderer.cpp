@@ -3,15 +3,19 @@
 // platform and GL renderer are logged; each frame's header and the code drawn into its pixels name a state
 // the test published (sequence and stamp agree); a client that never reads does not slow a reading one;
 // MJPEG parts carry X-Sequence; viewpoint and stereo switching are validated; --save-frames keeps the asked
-// number of frames; a bad config stops the start naming the key.
+// number of frames; a bad config stops the start naming the key; the version-2 header's stage stamps are in
+// order and frames are drawn on the twin's arrival; a headset pose is checked field by field, refused when
+// malformed or too fast, and echoed in the header of the frames drawn with it.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <bit>
 #include <csignal>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <thread>
 
 #include "vdt/bus/writer.hpp"
@@ -31,9 +35,11 @@ namespace {
 std::int64_t wall_ns() { return vdt::testing::wall_clock_ns(); }
 
 struct Header {
+  std::uint16_t version = 0, header_bytes = 0;
   std::uint32_t frame = 0, sequence = 0;
-  std::int64_t stamp_ns = 0;
-  std::uint16_t width = 0, height = 0;
+  std::int64_t stamp_ns = 0, sent_ns = 0, picked_ns = 0, rendered_ns = 0, encoded_ns = 0;
+  std::uint16_t width = 0, height = 0, flags = 0;
+  float head[4] = {0, 0, 0, 0};
 };
 
 template <class T>
@@ -47,11 +53,22 @@ T le(const std::string& s, std::size_t at) {
 std::optional<Header> parse_header(const std::string& m) {
   if (m.size() < 40 || m.compare(0, 4, "VDTF") != 0) return std::nullopt;
   Header h;
+  h.version = le<std::uint16_t>(m, 4);
+  h.header_bytes = le<std::uint16_t>(m, 6);
+  if (h.header_bytes < 40 || h.header_bytes > m.size()) return std::nullopt;
   h.frame = le<std::uint32_t>(m, 8);
   h.sequence = le<std::uint32_t>(m, 12);
   h.stamp_ns = static_cast<std::int64_t>(le<std::uint64_t>(m, 16));
   h.width = le<std::uint16_t>(m, 32);
   h.height = le<std::uint16_t>(m, 34);
+  h.sent_ns = static_cast<std::int64_t>(le<std::uint64_t>(m, 24));
+  h.flags = le<std::uint16_t>(m, 36);
+  if (h.version >= 2 && h.header_bytes >= 80) {
+    h.picked_ns = static_cast<std::int64_t>(le<std::uint64_t>(m, 40));
+    h.rendered_ns = static_cast<std::int64_t>(le<std::uint64_t>(m, 48));
+    h.encoded_ns = static_cast<std::int64_t>(le<std::uint64_t>(m, 56));
+    for (int i = 0; i < 4; ++i) h.head[i] = std::bit_cast<float>(le<std::uint32_t>(m, 64 + 4 * i));
+  }
   return h;
 }
 
@@ -137,7 +154,7 @@ TEST_F(RendererTest, FramesCarryThePublishedStateInHeaderAndPixels) {
     ASSERT_TRUE(h);
     EXPECT_EQ(h->width, 640);
     EXPECT_EQ(h->height, 360);
-    const cv::Mat img = vdt::render::decode_jpeg_rgba(m->substr(40));
+    const cv::Mat img = vdt::render::decode_jpeg_rgba(m->substr(h->header_bytes));
     const auto code = vdt::render::read_frame_code(img);
     ASSERT_TRUE(code) << "frame " << h->frame;
     EXPECT_EQ(code->sequence, h->sequence);
@@ -225,6 +242,95 @@ TEST_F(RendererTest, ViewpointSwitchingIsValidated) {
   ASSERT_TRUE(vdt::testing::eventually([&] {
     return json::parse(vdt::testing::http_get(port, "/status.json").body)["width"] == 640;
   }, 10s));
+}
+
+TEST_F(RendererTest, HeaderStampsTheStagesInOrderAndFramesFollowTheTwinsArrival) {
+  vdt::testing::WsClient ws(port, "/ws");
+  int checked = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto m = ws.receive(10s);
+    ASSERT_TRUE(m);
+    const auto h = parse_header(*m);
+    ASSERT_TRUE(h);
+    EXPECT_EQ(h->version, 2);
+    EXPECT_EQ(h->header_bytes, 80);
+    if (h->sequence == 0) continue;
+    EXPECT_LE(h->stamp_ns, h->picked_ns);
+    EXPECT_LE(h->picked_ns, h->rendered_ns);
+    EXPECT_LE(h->rendered_ns, h->encoded_ns);
+    EXPECT_LE(h->encoded_ns, h->sent_ns);
+    EXPECT_EQ(h->flags & 2, 0) << "no headset pose was sent";
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  const auto st = json::parse(vdt::testing::http_get(port, "/status.json").body);
+  EXPECT_EQ(st["frame_trigger"], "twin_arrival");
+  // The twin comes at 100 Hz, frames at 20 Hz: (nearly) every frame starts on a twin state's arrival.
+  EXPECT_GT(st["frames_on_twin_arrival"].get<int>(), 4 * st["frames_on_timer"].get<int>()) << st.dump();
+}
+
+TEST_F(RendererTest, HeadsetPosesAreValidatedAndDrawnWith) {
+  vdt::testing::WsClient ws(port, "/ws");
+  for (const char* bad : {
+           R"({"head":[0,0,0,1]})",                                                  // not an object
+           R"({"head":{"orientation":[0,0,0,1]}})",                                  // no position
+           R"({"head":{"orientation":[0,0,1],"position":[0,0,0]}})",                 // 3 numbers
+           R"({"head":{"orientation":[0,0,0,"1"],"position":[0,0,0]}})",             // a string
+           R"({"head":{"orientation":[0,0,0,0.5],"position":[0,0,0]}})",             // not unit
+           R"({"head":{"orientation":[0,0,0,1e400],"position":[0,0,0]}})",           // infinite
+           R"({"head":{"orientation":[0,0,0,1],"position":[0,0,9]}})",               // 9 m away
+           R"({"head":{"orientation":[0,0,0,1],"position":[0,0,0],"fov":1}})",       // unknown field
+       }) {
+    ws.send(bad);
+    const auto r = ws.receive_type("refused", 5s);
+    EXPECT_TRUE(r) << bad;
+  }
+  EXPECT_FALSE(json::parse(vdt::testing::http_get(port, "/status.json").body)["head_pose"].get<bool>());
+  // Turned 40 degrees to the left about the headset's up axis: the frames say so.
+  const double half = 20.0 * std::numbers::pi / 180.0;
+  const std::string pose = R"({"head":{"orientation":[0,)" + std::to_string(std::sin(half)) + ",0," +
+                           std::to_string(std::cos(half)) + R"(],"position":[0,0,0]}})";
+  ws.send(pose);
+  bool echoed = false;
+  for (int i = 0; i < 40 && !echoed; ++i) {
+    const auto m = ws.receive(10s);
+    ASSERT_TRUE(m);
+    if (m->compare(0, 4, "VDTF") != 0) continue;  // a text reply
+    const auto h = parse_header(*m);
+    ASSERT_TRUE(h);
+    echoed = (h->flags & 2) && std::abs(h->head[1] - std::sin(half)) < 1e-4 && std::abs(h->head[3] - std::cos(half)) < 1e-4;
+  }
+  EXPECT_TRUE(echoed) << "no frame was drawn with the pose";
+  // Faster than max_head_pose_rate_hz (150/s, bursts of 30): some are refused, naming the rate.
+  for (int i = 0; i < 100; ++i) ws.send(pose);
+  const auto r = ws.receive_type("refused", 5s);
+  ASSERT_TRUE(r);
+  EXPECT_NE(r->find("per second"), std::string::npos) << *r;
+  const auto st = json::parse(vdt::testing::http_get(port, "/status.json").body);
+  EXPECT_TRUE(st["head_pose"].get<bool>());
+  EXPECT_GT(st["head_poses_refused"].get<int>(), 0);
+  ws.send(R"({"head":null})");
+  ASSERT_TRUE(vdt::testing::eventually([&] {
+    return !json::parse(vdt::testing::http_get(port, "/status.json").body)["head_pose"].get<bool>();
+  }, 5s));
+}
+
+TEST_F(RendererTest, ReadsOnlyTheVehicleItShows) {
+  // Another vehicle of a fleet on the same topic: the content-filtered reader never hands its states over.
+  bus::Writer<msg::VehicleState> other(*participant, bus::topics::twin_state);
+  const auto before = json::parse(vdt::testing::http_get(port, "/status.json").body)["twin_samples"].get<std::uint64_t>();
+  for (std::uint32_t i = 1; i <= 50; ++i) {
+    msg::VehicleState s;
+    s.vehicle_id("kp2-other");
+    s.sequence_number(i);
+    s.stamp_ns(wall_ns());
+    other.write(s);
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  const auto st = json::parse(vdt::testing::http_get(port, "/status.json").body);
+  EXPECT_EQ(st["other_vehicle_samples"].get<std::uint64_t>(), 0u) << st.dump();
+  EXPECT_GT(st["twin_samples"].get<std::uint64_t>(), before + 20) << "kp2-1's states kept coming";
 }
 
 // What a scenario run with the renderer attached does: keep a few frames, rendered though nobody watches.

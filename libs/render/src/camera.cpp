@@ -80,6 +80,22 @@ CameraPose camera_pose(Viewpoint v, const VehicleSnapshot& vehicle, const ViewSe
   return c;
 }
 
+CameraPose apply_head_pose(const CameraPose& camera, const HeadPose& head) {
+  const Eigen::Vector3d forward = camera.forward.normalized();
+  const Eigen::Vector3d right = forward.cross(camera.up).normalized();
+  const Eigen::Vector3d up = right.cross(forward);
+  // A WebXR vector (x right, y up, z back) in the camera's NED frame.
+  const auto to_world = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v.x() * right + v.y() * up - v.z() * forward); };
+  const Eigen::Quaterniond q = head.orientation.normalized();
+  CameraPose c;
+  c.position = camera.position + to_world(head.position_m);
+  c.forward = to_world(q * Eigen::Vector3d(0, 0, -1)).normalized();
+  c.up = to_world(q * Eigen::Vector3d(0, 1, 0)).normalized();
+  return c;
+}
+
+bool follows_head(Viewpoint v) { return v != Viewpoint::top; }
+
 namespace {
 
 EyeView eye(const CameraPose& pose, const Eigen::Vector3d& position, const Frustum& f) {

@@ -54,11 +54,13 @@ ConsoleService::ConsoleService(runtime::ServiceContext& ctx, const ConsoleConfig
       seen.at = Clock::now();
     };
   };
-  twin_reader_ = std::make_unique<bus::Reader<msg::VehicleState>>(ctx.bus(), bus::topics::twin_state, on_state(twin_));
-  physical_reader_ =
-      std::make_unique<bus::Reader<msg::VehicleState>>(ctx.bus(), bus::topics::physical_state, on_state(physical_));
-  link_reader_ = std::make_unique<bus::Reader<msg::LinkStatus>>(
-      ctx.bus(), bus::topics::link_status, [this, vehicle](const msg::LinkStatus& l, const bus::SampleMeta& m) {
+  twin_reader_ = std::make_unique<bus::FilteredReader<msg::VehicleState>>(
+      ctx.bus(), bus::topics::twin_state, std::vector<std::string>{vehicle}, on_state(twin_));
+  physical_reader_ = std::make_unique<bus::FilteredReader<msg::VehicleState>>(
+      ctx.bus(), bus::topics::physical_state, std::vector<std::string>{vehicle}, on_state(physical_));
+  link_reader_ = std::make_unique<bus::FilteredReader<msg::LinkStatus>>(
+      ctx.bus(), bus::topics::link_status, std::vector<std::string>{vehicle},
+      [this, vehicle](const msg::LinkStatus& l, const bus::SampleMeta& m) {
         if (!m.valid_data || vehicle != l.vehicle_id().c_str()) return;
         std::lock_guard lock(mutex_);
         link_ = l;

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 
+#include "vdt/bus/filtered_reader.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/console/config.hpp"
@@ -66,8 +67,9 @@ class ConsoleService {
   bus::Writer<msg::OperatorCommand> commands_;
   bus::Writer<msg::EngagementCommand> engagements_;
   web::Server server_;
-  std::unique_ptr<bus::Reader<msg::VehicleState>> twin_reader_, physical_reader_;
-  std::unique_ptr<bus::Reader<msg::LinkStatus>> link_reader_;
+  // Content-filtered: only the vehicle shown is delivered (a fleet on the bus costs this process nothing).
+  std::unique_ptr<bus::FilteredReader<msg::VehicleState>> twin_reader_, physical_reader_;
+  std::unique_ptr<bus::FilteredReader<msg::LinkStatus>> link_reader_;
   std::unique_ptr<bus::Reader<msg::ServiceHealth>> health_reader_;
   std::unique_ptr<bus::Reader<msg::Event>> event_reader_;
 };

@@ -1,9 +1,13 @@
-// The renderer's frames over its WebSocket: each binary message is a 40-byte header (libs/render, see
-// services/vr-renderer/src/frame_header.hpp) and a JPEG. Frames are decoded, drawn on a canvas, and the code
-// in the pixels is read back to measure state-to-photon latency (state stamp to decoded frame, one clock).
+// The renderer's frames over its WebSocket: each binary message is a header (80 bytes in version 2, see
+// services/vr-renderer/src/frame_header.hpp; the JPEG starts where the header says) and a JPEG. Frames are
+// decoded off the main thread (createImageBitmap), drawn on a canvas, and the code in the pixels is read back to
+// measure state-to-photon latency (state stamp to decoded frame, one clock). Version 2 headers carry the
+// renderer's stage stamps, so each frame's latency is also split into its stages (breakdown).
 import { readFrameCode } from './frame_code.mjs';
 
-export const HEADER_BYTES = 40;
+export const HEADER_BYTES = 40;  // the smallest header (version 1)
+const nsToMs = (v) => Number(v) / 1e6;
+const DECODE_TIMEOUT_MS = 1500;
 
 export function parseHeader(buf) {
   const v = new DataView(buf);
@@ -18,6 +22,13 @@ export function parseHeader(buf) {
     width: v.getUint16(32, true),
     height: v.getUint16(34, true),
     stereo: (v.getUint16(36, true) & 1) === 1,
+    head: (v.getUint16(36, true) & 2) === 2,
+    ...(v.getUint16(4, true) >= 2 && buf.byteLength >= 80 ? {
+      pickedNs: v.getBigInt64(40, true),
+      renderedNs: v.getBigInt64(48, true),
+      encodedNs: v.getBigInt64(56, true),
+      headOrientation: [v.getFloat32(64, true), v.getFloat32(68, true), v.getFloat32(72, true), v.getFloat32(76, true)],
+    } : {}),
   };
 }
 
@@ -31,7 +42,11 @@ export class RendererStream {
     this.latestHeader = null;
     this.frames = 0;
     this.decoded = 0;
+    this.decodeTimeouts = 0;
     this.latenciesMs = [];
+    // Per frame, ms since the epoch: state stamp, picked, rendered, encoded, sent (renderer); received, decoded,
+    // read (page). The last 5000.
+    this.breakdown = [];
     this.busy = false;
     this.pending = null;
     this.connect();
@@ -45,6 +60,7 @@ export class RendererStream {
       this.frames++;
       // Keep only the newest frame while one is decoding: never queue.
       this.pending = e.data;
+      this.pendingAtMs = performance.timeOrigin + performance.now();
       if (!this.busy) this.decodeNext();
     };
     this.ws.onclose = () => setTimeout(() => this.connect(), 1000);
@@ -56,13 +72,30 @@ export class RendererStream {
 
   async decodeNext() {
     const buf = this.pending;
+    const receivedMs = this.pendingAtMs;
     this.pending = null;
     if (!buf) return;
     this.busy = true;
+    this.busySinceMs = performance.now();
+    this.stage = 'header';
     try {
       const h = parseHeader(buf);
       if (!h) return;
-      const bitmap = await createImageBitmap(new Blob([new Uint8Array(buf, h.headerBytes)], { type: 'image/jpeg' }));
+      // A decode that never settles (seen in headless Chromium on a starved machine during a WebXR session) must
+      // not freeze the view: past DECODE_TIMEOUT_MS the frame is given up and the newest one decoded instead.
+      const decoding = createImageBitmap(new Blob([new Uint8Array(buf, h.headerBytes)], { type: 'image/jpeg' }),
+                                         { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });  // no extra passes
+      this.stage = 'decode';
+      let timer = null;
+      const bitmap = await Promise.race([decoding, new Promise((resolve) => { timer = setTimeout(() => resolve(null), DECODE_TIMEOUT_MS); })]);
+      clearTimeout(timer);
+      if (!bitmap) {
+        this.decodeTimeouts++;
+        decoding.then((late) => late.close(), () => {});
+        return;
+      }
+      const decodedMs = performance.timeOrigin + performance.now();
+      this.stage = 'draw';
       if (this.canvas.width !== bitmap.width || this.canvas.height !== bitmap.height) {
         this.canvas.width = bitmap.width;
         this.canvas.height = bitmap.height;
@@ -75,7 +108,13 @@ export class RendererStream {
         latencyMs = (nowUs - code.stampUs) / 1000;
         this.latenciesMs.push(latencyMs);
         if (this.latenciesMs.length > 5000) this.latenciesMs.shift();
+        if (h.pickedNs !== undefined) {
+          this.breakdown.push([code.stampUs / 1000, nsToMs(h.pickedNs), nsToMs(h.renderedNs), nsToMs(h.encodedNs),
+                               nsToMs(h.sentNs), receivedMs, decodedMs, nowUs / 1000]);
+          if (this.breakdown.length > 5000) this.breakdown.shift();
+        }
       }
+      this.stage = 'publish';
       if (this.latest) this.latest.close();
       this.latest = bitmap;
       this.latestHeader = h;
@@ -85,6 +124,7 @@ export class RendererStream {
       console.warn('frame decode failed', err);
     } finally {
       this.busy = false;
+      this.stage = 'idle';
       if (this.pending) this.decodeNext();
     }
   }

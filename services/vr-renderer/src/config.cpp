@@ -28,6 +28,10 @@ RendererConfig read_config(const config::Node& root) {
   if (s.has("geometry_file")) c.geometry_file = s.get_path("geometry_file");
   c.egl_platform = render::egl_platform_from(s.get_choice("egl_platform", {"auto", "device", "surfaceless"}, "auto"));
   c.rate_hz = s.get_in("rate_hz", 1.0, 120.0, c.rate_hz);
+  c.trigger_on_twin_arrival = s.get_choice("frame_trigger", {"twin_arrival", "timer"}, "twin_arrival") == "twin_arrival";
+  c.arrival_grace_s = s.get_in("arrival_grace_ms", 0.0, 100.0, c.arrival_grace_s * 1e3) / 1e3;
+  c.overlap_stages = s.get<bool>("overlap_stages", c.overlap_stages);
+  c.max_head_pose_rate_hz = s.get_in("max_head_pose_rate_hz", 1.0, 1000.0, c.max_head_pose_rate_hz);
   const auto vp = s.get_choice("viewpoint", {"chase", "cockpit", "ground", "top"}, "chase");
   c.viewpoint = *render::viewpoint_from(vp);
   auto& p = c.pipeline;

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "frame_header.hpp"
+#include "vdt/render/overlapped_pipeline.hpp"
 #include "vdt/geometry/geometry.hpp"
 #include "vdt/msg/reflect.hpp"
 #include "vdt/runtime/health.hpp"
@@ -51,18 +52,29 @@ RendererService::RendererService(runtime::ServiceContext& ctx, const RendererCon
   const auto vehicle = config_.vehicle_id;
   const auto on_state = [this, vehicle](bool twin) {
     return [this, vehicle, twin](const msg::VehicleState& s, const bus::SampleMeta& m) {
-      if (!m.valid_data || vehicle != s.vehicle_id().c_str()) return;
+      if (!m.valid_data) return;
+      if (vehicle != s.vehicle_id().c_str()) {  // the filtered topic should never let one through
+        std::lock_guard lock(mutex_);
+        ++other_vehicle_samples_;
+        return;
+      }
       auto snap = snapshot_of(s);
-      std::lock_guard lock(mutex_);
-      (twin ? scene_.twin_trail : scene_.physical_trail).add(snap.position_ned_m);
-      (twin ? scene_.twin : scene_.physical) = std::move(snap);
-      (twin ? twin_at_ : physical_at_) = Clock::now();
+      {
+        std::lock_guard lock(mutex_);
+        (twin ? scene_.twin_trail : scene_.physical_trail).add(snap.position_ned_m);
+        (twin ? scene_.twin : scene_.physical) = std::move(snap);
+        (twin ? twin_at_ : physical_at_) = Clock::now();
+      }
+      if (twin) wake_.notify_all();  // a frame that is due is drawn from this state now
     };
   };
-  twin_reader_ = std::make_unique<bus::Reader<msg::VehicleState>>(ctx.bus(), bus::topics::twin_state, on_state(true));
-  physical_reader_ = std::make_unique<bus::Reader<msg::VehicleState>>(ctx.bus(), bus::topics::physical_state, on_state(false));
-  link_reader_ = std::make_unique<bus::Reader<msg::LinkStatus>>(
-      ctx.bus(), bus::topics::link_status, [this, vehicle](const msg::LinkStatus& l, const bus::SampleMeta& m) {
+  twin_reader_ = std::make_unique<bus::FilteredReader<msg::VehicleState>>(
+      ctx.bus(), bus::topics::twin_state, std::vector<std::string>{vehicle}, on_state(true));
+  physical_reader_ = std::make_unique<bus::FilteredReader<msg::VehicleState>>(
+      ctx.bus(), bus::topics::physical_state, std::vector<std::string>{vehicle}, on_state(false));
+  link_reader_ = std::make_unique<bus::FilteredReader<msg::LinkStatus>>(
+      ctx.bus(), bus::topics::link_status, std::vector<std::string>{vehicle},
+      [this, vehicle](const msg::LinkStatus& l, const bus::SampleMeta& m) {
         if (!m.valid_data || vehicle != l.vehicle_id().c_str()) return;
         std::lock_guard lock(mutex_);
         auto& k = scene_.link;
@@ -76,7 +88,7 @@ RendererService::RendererService(runtime::ServiceContext& ctx, const RendererCon
       });
 
   web::WebSocketHandlers ws;
-  ws.max_message_bytes = 1024;
+  ws.max_message_bytes = 1024;  // the longest valid message (a head pose with view and stereo) is ~250 bytes
   ws.on_message = [this](const web::SessionPtr& s, std::string&& t, bool b) { on_control(s, std::move(t), b); };
   ws.on_close = [this](const web::SessionPtr& s) {
     std::lock_guard lock(mutex_);
@@ -84,6 +96,11 @@ RendererService::RendererService(runtime::ServiceContext& ctx, const RendererCon
       stereo_ = config_.pipeline.stereo;
       stereo_owner_ = 0;
     }
+    if (head_owner_ == s->id()) {  // its headset no longer steers the view
+      head_.reset();
+      head_owner_ = 0;
+    }
+    pose_budget_.erase(s->id());
   };
   server_.websocket("/ws", std::move(ws));
   server_.mjpeg("/stream.mjpg");
@@ -121,7 +138,7 @@ void RendererService::on_control(const web::SessionPtr& s, std::string&& text, b
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return refuse("not a JSON object");
   for (const auto& [k, v] : j.items())
-    if (k != "view" && k != "stereo") return refuse("unknown field '" + k + "' (view, stereo)");
+    if (k != "view" && k != "stereo" && k != "head") return refuse("unknown field '" + k.substr(0, 32) + "' (view, stereo, head)");
   std::optional<render::Viewpoint> vp;
   if (const auto it = j.find("view"); it != j.end()) {
     if (!it->is_string()) return refuse("field 'view' must be a string");
@@ -133,13 +150,78 @@ void RendererService::on_control(const web::SessionPtr& s, std::string&& text, b
     if (!it->is_boolean()) return refuse("field 'stereo' must be true or false");
     stereo = it->get<bool>();
   }
-  if (!vp && !stereo) return refuse("nothing asked: send view and/or stereo");
+  const auto head = j.find("head");
+  if (!vp && !stereo && head == j.end()) return refuse("nothing asked: send view, stereo and/or head");
+  // The pose is checked in full before anything of the message is applied: a refused message changes nothing.
+  if (head != j.end()) {
+    if (const auto why = take_head_pose(s, *head)) return refuse(*why);
+  }
   std::lock_guard lock(mutex_);
   if (vp) viewpoint_ = *vp;
   if (stereo) {
     stereo_ = *stereo;
     stereo_owner_ = s->id();
+    if (!*stereo && head_owner_ == s->id()) head_.reset();  // the session ended: the view stops following the head
   }
+}
+
+std::optional<std::string> RendererService::take_head_pose(const web::SessionPtr& s, const nlohmann::json& head) {
+  if (head.is_null()) {  // the page lets go of the view
+    std::lock_guard lock(mutex_);
+    if (head_owner_ == s->id()) head_.reset();
+    return std::nullopt;
+  }
+  if (!head.is_object()) return "field 'head' must be an object {orientation: [x, y, z, w], position: [x, y, z]} or null";
+  for (const auto& [k, v] : head.items())
+    if (k != "orientation" && k != "position") return "unknown field 'head." + k.substr(0, 32) + "' (orientation, position)";
+  const auto numbers = [&](const char* key, std::size_t n, std::vector<double>& out) -> std::optional<std::string> {
+    const auto it = head.find(key);
+    if (it == head.end()) return std::string("field 'head.") + key + "' is missing";
+    if (!it->is_array() || it->size() != n)
+      return std::string("field 'head.") + key + "' must be an array of " + std::to_string(n) + " numbers";
+    for (const auto& x : *it) {
+      if (!x.is_number()) return std::string("field 'head.") + key + "' must hold numbers only";
+      const double d = x.get<double>();
+      if (!std::isfinite(d)) return std::string("field 'head.") + key + "' must be finite";
+      out.push_back(d);
+    }
+    return std::nullopt;
+  };
+  std::vector<double> q, p;
+  if (auto why = numbers("orientation", 4, q)) return why;
+  if (auto why = numbers("position", 3, p)) return why;
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (std::abs(norm - 1.0) > 1e-3) {
+    char b[96];
+    std::snprintf(b, sizeof b, "field 'head.orientation' must be a unit quaternion (norm %.4g)", norm);
+    return std::string(b);
+  }
+  const Eigen::Vector3d position(p[0], p[1], p[2]);
+  if (position.norm() > 2.0) return std::string("field 'head.position' must be within 2 m of where the session began");
+
+  std::lock_guard lock(mutex_);
+  // A token bucket per session: max_head_pose_rate_hz on average, bursts of a fifth of a second.
+  const auto now = Clock::now();
+  auto& b = pose_budget_[s->id()];
+  const double burst = std::max(1.0, config_.max_head_pose_rate_hz / 5.0);
+  b.tokens = b.at == Clock::time_point{} ? burst
+                                         : std::min(burst, b.tokens + config_.max_head_pose_rate_hz *
+                                                                         std::chrono::duration<double>(now - b.at).count());
+  b.at = now;
+  if (b.tokens < 1.0) {
+    ++head_poses_refused_;
+    char r[96];
+    std::snprintf(r, sizeof r, "head poses faster than %.0f per second", config_.max_head_pose_rate_hz);
+    return std::string(r);
+  }
+  b.tokens -= 1.0;
+  render::HeadPose h;
+  h.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+  h.position_m = position;
+  head_ = h;
+  head_owner_ = s->id();
+  ++head_poses_;
+  return std::nullopt;
 }
 
 std::string RendererService::status_json() const {
@@ -157,9 +239,78 @@ std::string RendererService::status_json() const {
                          {"encode_ms", last_encode_ms_},
                          {"jpeg_bytes", last_jpeg_bytes_},
                          {"mean_pipeline_ms", frames_ ? sum_pipeline_ms_ / static_cast<double>(frames_) : 0.0},
+                         {"frame_trigger", config_.trigger_on_twin_arrival ? "twin_arrival" : "timer"},
+                         {"frames_on_twin_arrival", arrival_frames_},
+                         {"frames_on_timer", timer_frames_},
+                         {"overlap_stages", config_.overlap_stages},
+                         {"head_pose", head_.has_value()},
+                         {"twin_samples", twin_reader_ ? twin_reader_->stats().received : 0},
+                         {"other_vehicle_samples", other_vehicle_samples_},
+                         {"head_poses", head_poses_},
+                         {"head_poses_refused", head_poses_refused_},
                          {"websocket_clients", server_.websocket_clients("/ws")},
                          {"mjpeg_clients", server_.mjpeg_clients()}})
       .dump();
+}
+
+void RendererService::publish(render::EncodedFrame& frame, std::uint32_t frame_number) {
+  bool saving = false;
+  {
+    std::lock_guard lock(mutex_);
+    saving = !config_.save_dir.empty() && saved_ < config_.save_max;
+  }
+  FrameHeader h;
+  h.frame = frame_number;
+  h.state_sequence = frame.code.sequence;
+  h.state_stamp_ns = frame.code.stamp_us * 1000;
+  h.width = static_cast<std::uint16_t>(frame.width);
+  h.height = static_cast<std::uint16_t>(frame.height);
+  h.stereo = frame.stereo;
+  h.stamps = frame.stamps;
+  if (frame.head) {
+    h.head = true;
+    const auto& q = frame.head->orientation;
+    h.head_xyzw[0] = static_cast<float>(q.x());
+    h.head_xyzw[1] = static_cast<float>(q.y());
+    h.head_xyzw[2] = static_cast<float>(q.z());
+    h.head_xyzw[3] = static_cast<float>(q.w());
+  }
+  h.sent_ns = wall_ns();
+  auto message = std::make_shared<std::string>();
+  message->reserve(kFrameHeaderBytes + frame.jpeg.size());
+  append_header(*message, h);
+  message->append(frame.jpeg);
+  server_.broadcast_latest("/ws", message);
+  server_.publish_mjpeg(frame.jpeg, {{"X-Timestamp", std::to_string(h.state_stamp_ns)},
+                                     {"X-Sequence", std::to_string(h.state_sequence)},
+                                     {"X-Frame", std::to_string(h.frame)}});
+  auto jpeg = std::make_shared<const std::string>(frame.jpeg);
+  if (saving && frame_number % static_cast<std::uint32_t>(config_.save_every) == 1 % config_.save_every) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%06u.jpg", frame_number);
+    std::ofstream(config_.save_dir / name, std::ios::binary) << *jpeg;
+    std::lock_guard lock(mutex_);
+    ++saved_;
+  }
+  const auto now = Clock::now();
+  std::lock_guard lock(mutex_);
+  if (fps_window_start_ == Clock::time_point{}) fps_window_start_ = now;
+  latest_jpeg_ = std::move(jpeg);
+  ++frames_;
+  ++fps_window_frames_;
+  if (now - fps_window_start_ >= std::chrono::seconds(2)) {
+    fps_ = static_cast<double>(fps_window_frames_) / std::chrono::duration<double>(now - fps_window_start_).count();
+    fps_window_start_ = now;
+    fps_window_frames_ = 0;
+  }
+  last_render_ms_ = frame.times.render_ms;
+  last_hud_ms_ = frame.times.hud_ms;
+  last_warp_ms_ = frame.times.warp_ms;
+  last_encode_ms_ = frame.times.encode_ms;
+  last_jpeg_bytes_ = frame.jpeg.size();
+  last_width_ = frame.width;
+  last_height_ = frame.height;
+  sum_pipeline_ms_ += frame.times.render_ms + frame.times.hud_ms + frame.times.warp_ms + frame.times.encode_ms;
 }
 
 void RendererService::run() {
@@ -185,23 +336,40 @@ void RendererService::run() {
                                {"frame", std::to_string(settings.frame_width()) + "x" + std::to_string(settings.frame_height())},
                                {"stereo", settings.stereo}});
   if (!config_.save_dir.empty()) std::filesystem::create_directories(config_.save_dir);
+  ctx_.log().info("vr.pipeline", {{"frame_trigger", config_.trigger_on_twin_arrival ? "twin_arrival" : "timer"},
+                                  {"arrival_grace_ms", config_.arrival_grace_s * 1e3},
+                                  {"overlap_stages", config_.overlap_stages}});
 
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / config_.rate_hz));
-  auto next = Clock::now();
+  const auto grace = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.arrival_grace_s));
+  auto due = Clock::now();
   auto last = Clock::now();
-  int saved = 0;
-  render::EncodedFrame frame;
   std::uint32_t frame_number = 0;
-  double fps_window_start = 0;
-  std::uint64_t fps_window_frames = 0;
-  const auto t0 = Clock::now();
-  while (!ctx_.stop().stop_requested()) {
-    ctx_.stop().wait_for(next - Clock::now());
-    if (ctx_.stop().stop_requested()) break;
-    next += period;
+  // Stereo frames overlap their stages on two threads (the HUD and JPEG of frame k while frame k+1 is drawn);
+  // mono ones too when configured. The finishing thread publishes.
+  const auto sink = [&](render::EncodedFrame& f) { publish(f, ++frame_number); };
+  std::unique_ptr<render::OverlappedPipeline> overlapped;
+  if (config_.overlap_stages) overlapped = std::make_unique<render::OverlappedPipeline>(*pipeline, sink);
+  render::EncodedFrame frame;
+  const auto token = ctx_.stop().token();
+  while (!token.stop_requested()) {
+    {
+      // Wait for the frame's slot on the rate's grid; with the arrival trigger, until the first twin state
+      // that comes in once the slot opened (or due + grace without one).
+      std::unique_lock lock(mutex_);
+      wake_.wait_until(lock, token, due, [] { return false; });
+      if (config_.trigger_on_twin_arrival && twin_at_ < due)
+        wake_.wait_until(lock, token, due + grace, [&] { return twin_at_ >= due; });
+    }
+    if (token.stop_requested()) break;
     const auto now = Clock::now();
-    if (next < now) next = now + period;  // behind: drop the frames we could not make, never burst
-    const bool saving = !config_.save_dir.empty() && saved < config_.save_max;
+    due += period;
+    if (due < now) due = now + period;  // behind: drop the frames we could not make, never burst
+    bool saving = false;
+    {
+      std::lock_guard lock(mutex_);
+      saving = !config_.save_dir.empty() && saved_ < config_.save_max;
+    }
     const bool watched = server_.websocket_clients("/ws") + server_.mjpeg_clients() > 0;
     if (!watched && !saving && !config_.render_without_clients) {
       std::lock_guard lock(mutex_);
@@ -210,9 +378,12 @@ void RendererService::run() {
     }
     render::SceneState scene;
     render::Viewpoint viewpoint;
+    std::optional<render::HeadPose> head;
     bool stereo = false;
     {
       std::lock_guard lock(mutex_);
+      const bool on_arrival = config_.trigger_on_twin_arrival && scene_.twin.valid && now - twin_at_ < grace;
+      ++(on_arrival ? arrival_frames_ : timer_frames_);
       scene_.twin_age_s = scene_.twin.valid ? std::chrono::duration<double>(now - twin_at_).count() : 1e9;
       scene_.physical_age_s = scene_.physical.valid ? std::chrono::duration<double>(now - physical_at_).count() : 1e9;
       // Blades turn at a visible 1.5 revolutions per second at full throttle (the real rate would alias).
@@ -225,58 +396,25 @@ void RendererService::run() {
       scene = scene_;
       viewpoint = viewpoint_;
       stereo = stereo_;
+      head = head_;
     }
     last = now;
     if (stereo != settings.stereo) {  // a client switched mono/stereo: a framebuffer of the other size
+      overlapped.reset();             // finishes the frame in hand with the old pipeline first
       settings.stereo = stereo;
       pipeline = std::make_unique<render::FramePipeline>(gl, vehicle, world, settings);
+      if (config_.overlap_stages) overlapped = std::make_unique<render::OverlappedPipeline>(*pipeline, sink);
       ctx_.log().info("vr.mode", {{"stereo", stereo},
                                   {"frame", std::to_string(settings.frame_width()) + "x" + std::to_string(settings.frame_height())}});
     }
-    pipeline->render(scene, viewpoint, frame);
-    ++frame_number;
-    FrameHeader h;
-    h.frame = frame_number;
-    h.state_sequence = frame.code.sequence;
-    h.state_stamp_ns = frame.code.stamp_us * 1000;
-    h.sent_ns = wall_ns();
-    h.width = static_cast<std::uint16_t>(frame.width);
-    h.height = static_cast<std::uint16_t>(frame.height);
-    h.stereo = frame.stereo;
-    auto message = std::make_shared<std::string>();
-    message->reserve(kFrameHeaderBytes + frame.jpeg.size());
-    append_header(*message, h);
-    message->append(frame.jpeg);
-    server_.broadcast_latest("/ws", message);
-    server_.publish_mjpeg(frame.jpeg, {{"X-Timestamp", std::to_string(h.state_stamp_ns)},
-                                       {"X-Sequence", std::to_string(h.state_sequence)},
-                                       {"X-Frame", std::to_string(h.frame)}});
-    auto jpeg = std::make_shared<const std::string>(frame.jpeg);
-    if (saving && frame_number % static_cast<std::uint32_t>(config_.save_every) == 1 % config_.save_every) {
-      char name[64];
-      std::snprintf(name, sizeof name, "frame_%06u.jpg", frame_number);
-      std::ofstream(config_.save_dir / name, std::ios::binary) << *jpeg;
-      ++saved;
+    if (overlapped) {
+      overlapped->submit(scene, viewpoint, head);
+    } else {
+      pipeline->render(scene, viewpoint, frame, head);
+      sink(frame);
     }
-    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::lock_guard lock(mutex_);
-    latest_jpeg_ = std::move(jpeg);
-    ++frames_;
-    ++fps_window_frames;
-    if (t - fps_window_start >= 2.0) {
-      fps_ = fps_window_frames / (t - fps_window_start);
-      fps_window_start = t;
-      fps_window_frames = 0;
-    }
-    last_render_ms_ = frame.times.render_ms;
-    last_hud_ms_ = frame.times.hud_ms;
-    last_warp_ms_ = frame.times.warp_ms;
-    last_encode_ms_ = frame.times.encode_ms;
-    last_jpeg_bytes_ = frame.jpeg.size();
-    last_width_ = frame.width;
-    last_height_ = frame.height;
-    sum_pipeline_ms_ += frame.times.render_ms + frame.times.hud_ms + frame.times.warp_ms + frame.times.encode_ms;
   }
+  overlapped.reset();
   ctx_.log().info("vr.stopped", {{"frames", frames_}, {"idle_ticks", skipped_idle_}});
 }
 

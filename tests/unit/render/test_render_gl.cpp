@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "vdt/render/frame_pipeline.hpp"
+#include "vdt/render/overlapped_pipeline.hpp"
 #include "vdt/render/world_model.hpp"
 
 using namespace vdt::render;
@@ -161,4 +162,78 @@ TEST_F(Fixture, StaleTwinIsShownAsStale) {
   EXPECT_GT(mb[0], mb[1] + 60);
   EXPECT_GT(cv::norm(ma - mb), 50.0);
   save(b, "mono_chase_stale.png");
+}
+
+TEST_F(Fixture, OverlappedPipelineGivesTheSequentialFramesInOrder) {
+  PipelineSettings ps;
+  ps.stereo = true;
+  ps.eye_width = 320;
+  ps.eye_height = 360;
+  FramePipeline sequential(*context, *vehicle, *world, ps);
+  FramePipeline two_threads(*context, *vehicle, *world, ps);
+  std::vector<std::string> expected, got;
+  std::vector<std::uint32_t> sequences;
+  auto scene = flying_scene();
+  for (int i = 0; i < 6; ++i) {
+    scene.twin.sequence = 100 + i;
+    scene.twin.position_ned_m.x() += 0.5;
+    EncodedFrame f;
+    sequential.render(scene, Viewpoint::chase, f);
+    expected.push_back(f.jpeg);
+  }
+  scene = flying_scene();
+  {
+    OverlappedPipeline overlapped(two_threads, [&](EncodedFrame& f) {
+      got.push_back(f.jpeg);
+      sequences.push_back(f.code.sequence);
+      EXPECT_LE(f.stamps.picked_ns, f.stamps.rendered_ns);
+      EXPECT_LE(f.stamps.rendered_ns, f.stamps.encoded_ns);
+    });
+    for (int i = 0; i < 6; ++i) {
+      scene.twin.sequence = 100 + i;
+      scene.twin.position_ned_m.x() += 0.5;
+      overlapped.submit(scene, Viewpoint::chase);
+    }
+    overlapped.drain();
+    EXPECT_EQ(overlapped.finished(), 6u);
+  }
+  ASSERT_EQ(got.size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(sequences[i], 100u + i);
+    EXPECT_EQ(got[i], expected[i]) << "frame " << i << " differs from the sequential pipeline's";
+  }
+}
+
+TEST_F(Fixture, SharedStereoHudIsTheSamePictureOnBothEyes) {
+  PipelineSettings ps;
+  ps.stereo = true;
+  ps.eye_width = 320;
+  ps.eye_height = 360;
+  auto scene = flying_scene();
+  scene.twin_age_s = 3.0;  // the STALE banner too
+  FramePipeline with_hud(*context, *vehicle, *world, ps);
+  PipelineSettings bare = ps;
+  bare.hud = false;
+  FramePipeline without(*context, *vehicle, *world, bare);
+  EncodedFrame f;
+  with_hud.render(scene, Viewpoint::chase, f);
+  const cv::Mat a = with_hud.last_image().clone();
+  without.render(scene, Viewpoint::chase, f);
+  const cv::Mat b = without.last_image();
+  // Where the HUD drew (the pixels that differ from the bare frame), each eye holds the same colour.
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  cv::Mat drawn;
+  cv::cvtColor(diff, drawn, cv::COLOR_RGBA2GRAY);
+  const cv::Rect left(0, 40, 320, 320), right(320, 40, 320, 320);  // below the frame code
+  int same = 0, total = 0;
+  for (int y = 0; y < left.height; ++y)
+    for (int x = 0; x < left.width; ++x) {
+      if (drawn(left).at<uchar>(y, x) < 40) continue;  // not HUD here
+      ++total;
+      same += cv::norm(a(left).at<cv::Vec4b>(y, x), a(right).at<cv::Vec4b>(y, x)) < 3 ? 1 : 0;
+    }
+  EXPECT_GT(total, 2000) << "the HUD drew almost nothing";
+  EXPECT_GT(same, total * 95 / 100) << same << " of " << total;
+  save(a, "stereo_shared_hud.png");
 }

@@ -177,3 +177,29 @@ TEST(Trail, KeepsSpacingAndLength) {
   t.add({std::nan(""), 0, 0});
   EXPECT_EQ(t.points().size(), 5u);
 }
+
+TEST(HeadPose, IdentityKeepsTheCameraAndATurnLeftLooksLeft) {
+  CameraPose c;  // at the origin looking north, up is -z (NED)
+  c.position = {1, 2, -3};
+  const auto same = apply_head_pose(c, HeadPose{});
+  EXPECT_LT((same.forward - c.forward).norm(), 1e-12);
+  EXPECT_LT((same.up - c.up).norm(), 1e-12);
+  EXPECT_LT((same.position - c.position).norm(), 1e-12);
+  // WebXR: +40 degrees about y (up) turns the head to the left; left of north is west (-east).
+  HeadPose h;
+  h.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(40.0 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
+  h.position_m = {0.1, 0.2, -0.3};  // right, up, forward
+  const auto turned = apply_head_pose(c, h);
+  EXPECT_NEAR(turned.forward.x(), std::cos(40.0 * std::numbers::pi / 180), 1e-9);
+  EXPECT_NEAR(turned.forward.y(), -std::sin(40.0 * std::numbers::pi / 180), 1e-9);
+  EXPECT_NEAR(turned.forward.z(), 0.0, 1e-9);
+  EXPECT_LT((turned.up - c.up).norm(), 1e-9);
+  EXPECT_LT((turned.position - Eigen::Vector3d(1 + 0.3, 2 + 0.1, -3 - 0.2)).norm(), 1e-9);
+  // Looking up (pitch +30 degrees about x): the forward vector climbs (NED: z negative).
+  h = HeadPose{};
+  h.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(30.0 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(apply_head_pose(c, h).forward.z(), -0.5, 1e-9);
+  EXPECT_TRUE(follows_head(Viewpoint::cockpit));
+  EXPECT_TRUE(follows_head(Viewpoint::chase));
+  EXPECT_FALSE(follows_head(Viewpoint::top));
+}

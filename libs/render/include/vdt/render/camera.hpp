@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <optional>
 #include <string>
@@ -44,6 +45,19 @@ struct ViewSettings {
 
 // Where the camera is for a viewpoint, looking at (or from) the vehicle.
 CameraPose camera_pose(Viewpoint v, const VehicleSnapshot& vehicle, const ViewSettings& settings);
+
+// A headset's pose in its WebXR reference space (x right, y up, z towards the back of the head; metres), as the
+// page reads it from XRViewerPose.transform. The renderer turns the viewpoint's camera by it: looking straight
+// ahead in the headset is the viewpoint's own direction, the head's offset moves the eyes in the camera's frame.
+struct HeadPose {
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+};
+
+// The camera turned and moved by the headset: forward = the head's -z, up = its +y, both in the camera's frame.
+CameraPose apply_head_pose(const CameraPose& camera, const HeadPose& head);
+// The map (top) stays north-up whatever the head does; every other viewpoint follows the head.
+bool follows_head(Viewpoint v);
 
 struct StereoSettings {
   double ipd_m = 0.063;

@@ -19,6 +19,15 @@ struct RendererConfig {
   std::filesystem::path geometry_file;  // empty: the source tree's config/vehicles/kp2-geometry.yaml
   render::EglPlatform egl_platform = render::EglPlatform::automatic;
   double rate_hz = 30.0;
+  // When a frame is drawn: twin_arrival (the first twin state that arrives once a frame falls due on the rate's
+  // grid starts it at once, so the state is fresh when drawn; at due + arrival_grace_s without one, the timer
+  // draws it) or timer (on the grid, with whatever state is newest).
+  bool trigger_on_twin_arrival = true;
+  double arrival_grace_s = 0.015;
+  // Stereo: frame k+1 drawn on the GL thread while frame k gets its HUD and JPEG on a second thread.
+  bool overlap_stages = true;
+  // The most headset poses a page may send per second (WebXR frames come at 60-120 Hz).
+  double max_head_pose_rate_hz = 150.0;
   render::Viewpoint viewpoint = render::Viewpoint::chase;
   render::PipelineSettings pipeline;
   render::WorldSpec world = render::default_world();

@@ -21,5 +21,9 @@ if(VDT_WITH_BUS)
 endif()
 if(VDT_WITH_BUS)
   add_subdirectory(bus_security)  # DDS Security cost, discovery with and without the discovery server
+  add_subdirectory(bus_loss)  # reliable delivery under loss: the bus's heartbeat against Fast DDS's default
 endif()
 add_subdirectory(render)
+if(VDT_WITH_BUS)
+  add_subdirectory(fleet)  # the cost per vehicle as the fleet of twins grows (docs/FLEET.md)
+endif()

@@ -40,10 +40,14 @@ foreach(unit IN LISTS units)
   get_filename_component(name "${unit}" NAME)
   set(out "${dest}${prefix}/lib/systemd/system/${name}")
   file(READ "${unit}" text)
-  string(REPLACE "@VDT_PREFIX@" "${prefix}" text "${text}")
-  string(REPLACE "@VDT_BINDIR@" "${bin_dir}" text "${text}")
-  string(REPLACE "@VDT_ETCDIR@" "${etc_dir}" text "${text}")
-  string(REPLACE "@VDT_SHAREDIR@" "${share_dir}" text "${text}")
+  # The markers are spelled with ${at}: this file runs from cmake_install.cmake, where no policy is set, and
+  # under CMP0053's old behaviour a literal @VDT_BINDIR@ in a quoted argument is itself expanded to the
+  # variable VDT_BINDIR ("bin"), so the marker was never found (the .deb check, deploy/check-deb.sh, caught it).
+  set(at "@")
+  string(REPLACE "${at}VDT_PREFIX${at}" "${prefix}" text "${text}")
+  string(REPLACE "${at}VDT_BINDIR${at}" "${bin_dir}" text "${text}")
+  string(REPLACE "${at}VDT_ETCDIR${at}" "${etc_dir}" text "${text}")
+  string(REPLACE "${at}VDT_SHAREDIR${at}" "${share_dir}" text "${text}")
   file(MAKE_DIRECTORY "${dest}${prefix}/lib/systemd/system")
   message(STATUS "Installing: ${out}")
   file(WRITE "${out}" "${text}")

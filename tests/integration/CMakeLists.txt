@@ -30,6 +30,12 @@ vdt_add_test(test_vehicle_sim SOURCES test_vehicle_sim.cpp
   DEPS vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 120)
 add_dependencies(test_vehicle_sim vehicle-sim kp2_aerodb)
 
+# Several aircraft in one vehicle-sim (PX4 multi-vehicle SITL instance offsets, a shared link), each driven by
+# its own test-side MAVLink client over loopback UDP: own sysid, port, spawn point, Offboard state and failsafe.
+vdt_add_test(test_vehicle_sim_fleet SOURCES test_vehicle_sim_fleet.cpp
+  DEPS vdt::mavlink vdt::mavlink_router vdt::test_support LABELS integration TIMEOUT 120)
+add_dependencies(test_vehicle_sim_fleet vehicle-sim kp2_aerodb)
+
 # A ground station (node-mavlink, tests/interop/mavlink/gcs.js) on vehicle-sim's GCS link and through
 # mavlink-router's GCS endpoint, beside an offboard client.
 if(VDT_NODE_EXECUTABLE AND VDT_NPM_EXECUTABLE)
@@ -58,6 +64,13 @@ vdt_add_test(test_scenario SOURCES test_scenario.cpp
 add_dependencies(test_scenario vdt-scenario kp2_aerodb)
 # Five real-time processes: run it alone so that a parallel test does not starve the twin on a 2-core machine.
 set_tests_properties(test_scenario PROPERTIES RUN_SERIAL TRUE)
+
+# The fleet scenario end to end: four vehicles through one vehicle-sim, flight-dynamics and d2p-gateway, the
+# recorder and the renderer, with a link fault aimed at one vehicle and judged per vehicle (about 2 minutes).
+vdt_add_test(test_scenario_fleet SOURCES test_scenario_fleet.cpp
+  DEPS vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 400)
+add_dependencies(test_scenario_fleet vdt-scenario vr-renderer kp2_aerodb)
+set_tests_properties(test_scenario_fleet PROPERTIES RUN_SERIAL TRUE)
 
 # surrogate-trainer as a real process: a training request over the bus, its progress seen by an observer.
 vdt_add_test(test_surrogate_trainer SOURCES test_surrogate_trainer.cpp
@@ -90,4 +103,26 @@ if(VDT_NODE_EXECUTABLE AND VDT_NPM_EXECUTABLE)
   set_tests_properties(test_console_browser PROPERTIES FIXTURES_REQUIRED browser_npm RUN_SERIAL TRUE)
 else()
   message(WARNING "node/npm not found: test_console_browser (the console in headless Chromium) is not built")
+endif()
+
+# A fleet of twins on a real bus (docs/FLEET.md): flight-dynamics flies many twins over worker threads on the
+# 100 Hz grid; a content-filtered reader (and vdt echo --vehicle) receives only the vehicles it asks for.
+vdt_add_test(test_fleet_twins SOURCES test_fleet_twins.cpp
+  DEPS vdt::bus vdt::test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 120)
+add_dependencies(test_fleet_twins flight-dynamics kp2_aerodb vdt)
+
+# MAVLink 2 signing end to end: an aircraft provisioned by `vdt signing` over its trusted link, a stranger on
+# the radio link who moves nothing, and the gateway counting the rejected frames in LinkStatus and Events.
+vdt_add_test(test_signing_link SOURCES test_signing_link.cpp
+  DEPS vdt::bus vdt::mavlink vdt::mavlink_router vdt::test_support nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 180)
+add_dependencies(test_signing_link vehicle-sim d2p-gateway vdt kp2_aerodb)
+
+# The Debian package (cpack -G DEB) checked from outside by deploy/check-deb.sh: control fields, the file list,
+# no path into the source or build tree, the units' paths written in, the programs run from the extracted tree
+# with their installed configs. About a minute; needs the programs built.
+find_program(VDT_DPKG_DEB dpkg-deb)
+if(VDT_DPKG_DEB)
+  add_test(NAME test_debian_package COMMAND ${PROJECT_SOURCE_DIR}/deploy/check-deb.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(test_debian_package PROPERTIES LABELS "integration;package" TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

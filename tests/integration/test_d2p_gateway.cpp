@@ -2,16 +2,18 @@
 // socket (port chosen by the kernel, passed through a temporary config). The test plays the twin: VehicleState
 // at 100 Hz and ServiceHealth as "flight-dynamics". Checked: PX4's engagement order (stream before DO_SET_MODE,
 // ACKs, arm after Offboard), the stream rate at the aircraft over 10 s, a 10 m/s twin clamped to 3 m/s, the
-// re-anchor, telemetry as the physical VehicleState, LinkStatus with a TIMESYNC round trip, and a twin that
-// stops mid-flight: Hold commanded within the threshold plus a margin, no setpoint made from a stale state.
+// re-anchor, telemetry as the physical VehicleState, LinkStatus with a TIMESYNC round trip, a DEGRADED twin
+// service that does not stop a vehicle whose own twin is fresh, and a twin that stops mid-flight: Hold commanded within the threshold plus a margin, no setpoint made from a stale state.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <sys/resource.h>
 
 #include <cerrno>
 #include <cstring>
 
 #include <atomic>
+#include <condition_variable>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -222,15 +224,54 @@ long index_of_first(const std::vector<ScriptedPx4::Rx>& log, mav::MavCmd cmd) {
 // publisher, of Fast DDS or of the gateway was starved for over 300 ms about once in eight runs: the gateway
 // then did what it must — "twin state stale: newest is 323.8 ms old (threshold 300.0 ms)", Hold — and the
 // engagement never completed ("never armed within 30 s") or ended early (23 Hz in the 10 s window, the Hold
-// 2.2 s before the twin stopped). Time-critical processes get priority over compilations in a deployment too:
-// every thread this test starts, and the gateway it forks, runs at nice -10 (where permitted; root here).
-// Linux applies nice per thread and new threads inherit it, so this must run before any thread is created.
+// 2.2 s before the twin stopped). nice -10 made it rarer, not rare enough: a nice level only weighs CFS's
+// shares, and the suite's other timing tests run at -10 too. Time-critical processes run at a real-time
+// priority in a deployment (PX4's modules are SCHED_FIFO), so every thread this test starts, and the gateway
+// it forks, runs SCHED_RR 10 where permitted (root here and in CI; the kernel's RT throttling still leaves 5%
+// to the rest), else at nice -10. Linux applies the policy per thread and new threads and children inherit
+// it, so this must run before any thread is created.
 void raise_priority_for_timing() {
+  const sched_param rt{10};
+  if (::sched_setscheduler(0, SCHED_RR, &rt) == 0) return;
+  const int rt_errno = errno;
   errno = 0;
   if (::setpriority(PRIO_PROCESS, 0, -10) != 0) {
-    std::cout << "note: could not raise the priority (" << std::strerror(errno) << "); timing may suffer under load\n";
+    std::cout << "note: could not raise the priority (SCHED_RR: " << std::strerror(rt_errno)
+              << "; nice: " << std::strerror(errno) << "); timing may suffer under load\n";
   }
 }
+
+// flight-dynamics' ServiceHealth, RUNNING, at 1 Hz as the real service publishes it: one sample alone would
+// be erased for good by a liveliness lapse of the writer under load, and the gateway would never engage.
+class TwinHealth {
+ public:
+  explicit TwinHealth(bus::Participant& p) : writer_(p, bus::topics::service_health), thread_([this](std::stop_token s) {
+    msg::ServiceHealth h;
+    h.instance_id("flight-dynamics/test/" + std::to_string(::getpid()));
+    h.service("flight-dynamics");
+    h.pid(::getpid());
+    h.state(msg::SERVICE_STATE_RUNNING);
+    std::mutex m;
+    std::condition_variable_any cv;
+    while (!s.stop_requested()) {
+      h.stamp_ns(wall_ns());
+      const bool degraded = degraded_.load();
+      h.state(degraded ? msg::SERVICE_STATE_DEGRADED : msg::SERVICE_STATE_RUNNING);
+      h.detail(degraded ? "twins behind their grid: kp2-9 (late 12 ms)" : "");
+      writer_.write(h);
+      std::unique_lock lock(m);
+      cv.wait_for(lock, s, 1s, [] { return false; });
+    }
+  }) {}
+  size_t matched_readers() const { return writer_.matched_readers(); }
+  // From the next publication on (within 1 s).
+  void set_degraded(bool degraded) { degraded_ = degraded; }
+
+ private:
+  std::atomic<bool> degraded_{false};
+  bus::Writer<msg::ServiceHealth> writer_;
+  std::jthread thread_;  // last: stops before the writer goes
+};
 
 TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
   raise_priority_for_timing();
@@ -272,14 +313,7 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
     std::lock_guard lock(m);
     if (meta.valid_data) events.push_back(e);
   });
-  bus::Writer<msg::ServiceHealth> health(participant, bus::topics::service_health);
-  msg::ServiceHealth h;
-  h.instance_id("flight-dynamics/test/" + std::to_string(::getpid()));
-  h.service("flight-dynamics");
-  h.pid(::getpid());
-  h.state(msg::SERVICE_STATE_RUNNING);
-  h.stamp_ns(wall_ns());
-  health.write(h);
+  TwinHealth health(participant);
   TwinPublisher twin(participant);
 
   vdt::testing::ChildProcess gateway(vdt::testing::program_path("d2p-gateway"), {"--config", (dir / "d2p.yaml").string()});
@@ -346,9 +380,12 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
     EXPECT_EQ(p.landed_state(), msg::LANDED_STATE_ON_GROUND);
   }
 
-  // 2. The twin flies 10 m/s north: the aircraft gets 3 m/s; the rate over 10 s at the aircraft.
+  // 2. The twin flies 10 m/s north: the aircraft gets 3 m/s; the rate over 10 s at the aircraft. Meanwhile
+  // flight-dynamics turns DEGRADED for another vehicle's twin (kp2-9 behind its grid): this vehicle's own twin
+  // is fresh, so its stream goes on (a late twin is held by its own state age, not the fleet by it).
   twin.set_velocity(10.0);
-  std::this_thread::sleep_for(300ms);
+  health.set_degraded(true);
+  std::this_thread::sleep_for(1300ms);
   const std::int64_t t_begin = wall_ns();
   std::this_thread::sleep_for(10s);
   const std::int64_t t_end = wall_ns();
@@ -370,6 +407,7 @@ TEST(D2pGateway, EngagesStreamsClampsAndHoldsWhenTheTwinStops) {
     for (const auto& c : setpoints) clamped += c.clamped();
     EXPECT_GT(clamped, 250u) << "the ControlSetpoint records say so too";
   }
+  EXPECT_NE(gateway.stderr_text().find("flight-dynamics DEGRADED"), std::string::npos) << "the gateway saw it";
 
   // 3. The twin stops mid-flight: Hold within the threshold plus a margin, nothing stale sent.
   twin.stop_publishing();

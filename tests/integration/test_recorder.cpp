@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <set>
@@ -517,6 +519,39 @@ TEST_F(RecorderProcess, ReplayStartedPausedWaitsForSigusr2AndThenPlaysEverything
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   while (got.load() < 11 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
   EXPECT_EQ(got.load(), 11);
+}
+
+// An unpaced burst of 100 000 VehicleState samples over the bus, from a writer that keeps its samples until they
+// are acknowledged (vdt pub --keep-all), is recorded whole: the recorder's keep-all readers refuse a sample
+// rather than overwrite one, and the writer resends it. Every sequence number once, nothing counted lost.
+TEST_F(RecorderProcess, AnUnpacedBurstOfAHundredThousandStatesIsRecordedWhole) {
+  constexpr int kBurst = 100000;
+  const auto dir = fresh_dir("burst");
+  auto recorder = start_recorder(dir, "burst", {"--include", "vdt/twin/*"});
+  ChildProcess pub(program_path("vdt"), {"pub", "vdt/twin/vehicle_state", kTwinJson, "--count",
+                                         std::to_string(kBurst), "--keep-all", "1000", "--wait-readers", "20"});
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(pub.wait(400s).value_or(-1), 0) << pub.stderr_text();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  recorder->signal(SIGTERM);
+  ASSERT_EQ(recorder->wait(60s).value_or(-1), 0) << recorder->stderr_text();
+
+  vdt::mcap::Reader r((dir / "burst.mcap").string());
+  r.verify();
+  const auto twin = states_of(r, "vdt/twin/vehicle_state");
+  std::vector<int> seen(kBurst, 0);
+  for (const auto& s : twin)
+    if (s.sequence_number() < static_cast<uint32_t>(kBurst)) ++seen[s.sequence_number()];
+  EXPECT_EQ(twin.size(), static_cast<size_t>(kBurst)) << recorder->stderr_text();
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), kBurst) << "a sequence number missing or twice";
+  std::map<std::string, vdt::mcap::KeyValueMap> meta;
+  for (const auto& m : r.metadata()) meta[m.name] = m.metadata;
+  const auto& sum = meta["vdt.recorder.summary"];
+  EXPECT_EQ(sum.at("total.lost"), "0");
+  EXPECT_EQ(sum.at("total.overflow"), "0");
+  EXPECT_EQ(sum.at("reader_max_samples"), "65536");
+  std::cout << "burst of " << kBurst << " published and acknowledged in " << seconds << " s ("
+            << static_cast<int>(kBurst / seconds) << " samples/s), " << twin.size() << " recorded\n";
 }
 
 TEST_F(RecorderProcess, BadConfigurationIsRejectedWithFileKeyAndReason) {

@@ -72,7 +72,7 @@ TEST(RecorderConfig, ReadsEveryKeyAndRejectsBadValuesWithFileKeyAndReason) {
       "  exclude: ['vdt/physical/*']\n  compression: lz4\n  compression_level: 3\n  chunk_size_bytes: 65536\n"
       "  chunk_duration_s: 0.5\n  split:\n    max_bytes: 1000000\n    max_duration_s: 60\n  queue_capacity: "
       "1000\n"
-      "  sync: fdatasync\n");
+      "  reader_max_samples: 200000\n  sync: fdatasync\n");
   EXPECT_EQ(c.output_dir, "/data/flights");
   EXPECT_EQ(c.compression, vdt::mcap::Compression::kLz4);
   EXPECT_EQ(c.compression_level, 3);
@@ -81,6 +81,7 @@ TEST(RecorderConfig, ReadsEveryKeyAndRejectsBadValuesWithFileKeyAndReason) {
   EXPECT_EQ(c.split_max_bytes, 1000000u);
   EXPECT_EQ(c.split_max_duration, std::chrono::seconds(60));
   EXPECT_EQ(c.queue_capacity, 1000u);
+  EXPECT_EQ(c.reader_max_samples, 200000);
   EXPECT_EQ(c.sync, vdt::mcap::SyncPolicy::kFdatasync);
   EXPECT_TRUE(c.topics.selects("vdt/twin/vehicle_state"));
   EXPECT_FALSE(c.topics.selects("vdt/physical/vehicle_state"));
@@ -105,6 +106,9 @@ TEST(RecorderConfig, ReadsEveryKeyAndRejectsBadValuesWithFileKeyAndReason) {
   expect_error("recorder:\n  file_name: 'run_{when}'\n", "recorder.file_name", "unknown placeholder");
   expect_error("recorder:\n  queue_capacity: 0\n", "recorder.queue_capacity", "");
   expect_error("recorder:\n  split:\n    max_bytes: 100\n", "recorder.split.max_bytes", "65536");
+  expect_error("recorder:\n  reader_max_samples: 10\n", "recorder.reader_max_samples", "");
+  // The key of the keep-last design is refused with what replaced it, not as merely unknown.
+  expect_error("recorder:\n  reader_history_depth: 1024\n", "recorder.reader_history_depth", "reader_max_samples");
 }
 
 TEST(RecorderCdr, EveryCatalogTypeRoundTripsWithTheWireEncapsulation) {

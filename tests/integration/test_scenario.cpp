@@ -170,6 +170,19 @@ TEST_F(ScenarioTest, SquareFlightEndToEnd) {
   EXPECT_TRUE(fs::exists(run_dir / "report" / "velocity_north.png"));
   EXPECT_TRUE(fs::exists(run_dir / "report" / "heading.png"));
   EXPECT_TRUE(fs::exists(run_dir / "scenario_summary.md"));
+  // The recording covers the whole flight: the aircraft disarmed before the engagement, landed and disarmed
+  // after it (as read from the recording by vdt report, not from the bus).
+  const auto report = nlohmann::json::parse(read_text(run_dir / "report" / "summary.json"));
+  bool aircraft_track = false;
+  for (const auto& track : report["vehicle_tracks"]) {
+    if (track["source"] != "physical") continue;
+    aircraft_track = true;
+    EXPECT_FALSE(track["first"]["armed"].get<bool>()) << track.dump(2);
+    EXPECT_FALSE(track["last"]["armed"].get<bool>()) << track.dump(2);
+    EXPECT_EQ(track["last"]["landed_state"], "LANDED_STATE_ON_GROUND") << track.dump(2);
+  }
+  EXPECT_TRUE(aircraft_track) << report.dump(2);
+  EXPECT_NE(r.out.find("aircraft disarmed on the ground"), std::string::npos) << r.out;
   // Every part stopped cleanly (the runner checks the exit codes; its output names each).
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
 }

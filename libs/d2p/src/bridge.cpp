@@ -109,11 +109,7 @@ std::uint32_t Bridge::boot_ms(const Instant& now) const {
   return static_cast<std::uint32_t>(duration_cast<std::chrono::milliseconds>(now.steady - start_.steady).count());
 }
 
-bool Bridge::streaming_state() const noexcept {
-  return state_ == EngagementState::streaming || state_ == EngagementState::switching_offboard ||
-         state_ == EngagementState::arming || state_ == EngagementState::taking_off ||
-         state_ == EngagementState::engaged;
-}
+bool Bridge::streaming_state() const noexcept { return setpoints_flow(state_); }
 
 nanoseconds Bridge::twin_age(const Instant& now) const {
   if (!twin_) return nanoseconds::max();

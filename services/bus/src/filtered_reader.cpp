@@ -8,9 +8,8 @@
 
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
-#include <sstream>
-#include <thread>
 
 namespace vdt::bus {
 namespace dds = eprosima::fastdds::dds;
@@ -121,58 +120,6 @@ void enable_vehicle_filter(Participant& participant) {
   if (participant.dds().lookup_content_filter_factory(kVehicleFilterClass)) return;
   if (participant.dds().register_content_filter_factory(kVehicleFilterClass, &factory()) != ReturnCode_t::RETCODE_OK)
     throw BusError(std::string("cannot register the content filter class ") + kVehicleFilterClass);
-}
-
-FilteredReaderBase::FilteredReaderBase(Participant& participant, dds::Topic& topic, const QosSpec& qos,
-                                       std::vector<std::string> vehicles)
-    : participant_(participant), topic_(topic), vehicles_(std::move(vehicles)), qos_(reader_qos(qos, true)) {
-  if (vehicles_.empty()) throw BusError("a filtered reader of " + topic_.get_name() + " needs at least one vehicle id");
-  for (const auto& v : vehicles_)
-    if (v.empty() || v.size() > 32)
-      throw BusError("a filtered reader of " + topic_.get_name() + ": vehicle id '" + v + "' is not 1 to 32 characters");
-}
-
-void FilteredReaderBase::start() {
-  enable_vehicle_filter(participant_);
-  // Topic names are unique within a participant: this reader's address makes its filtered topic's name so.
-  std::ostringstream name;
-  name << topic_.get_name() << "|vehicle_id|" << static_cast<const void*>(this);
-  filtered_ = participant_.dds().create_contentfilteredtopic(name.str(), &topic_, kVehicleFilterExpression, vehicles_,
-                                                             kVehicleFilterClass);
-  if (!filtered_) throw BusError("cannot create the vehicle filter on topic " + topic_.get_name());
-  reader_ = participant_.subscriber().create_datareader(filtered_, qos_, &listener_, dds::StatusMask::all());
-  if (!reader_) {
-    participant_.dds().delete_contentfilteredtopic(filtered_);
-    filtered_ = nullptr;
-    throw BusError("cannot create a filtered reader on topic " + topic_.get_name());
-  }
-}
-
-void FilteredReaderBase::close() {
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    participant_.subscriber().delete_datareader(reader_);
-    reader_ = nullptr;
-  }
-  if (filtered_) {
-    participant_.dds().delete_contentfilteredtopic(filtered_);
-    filtered_ = nullptr;
-  }
-}
-
-FilteredReaderBase::~FilteredReaderBase() { close(); }
-
-ReaderStats FilteredReaderBase::stats() const {
-  return ReaderStats{received_.load(), lost_.load(), rejected_.load(), matched_.load()};
-}
-
-bool FilteredReaderBase::wait_for_writers(size_t n, std::chrono::milliseconds timeout) const {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (matched_.load() < n) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
 }
 
 }  // namespace vdt::bus

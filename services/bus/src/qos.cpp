@@ -1,5 +1,8 @@
 #include "vdt/bus/qos.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace vdt::bus {
 namespace dds = eprosima::fastdds::dds;
 namespace {
@@ -13,12 +16,15 @@ void apply_common(Qos& qos, const QosSpec& spec, bool keyed) {
       spec.reliability == Reliability::Reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind =
       spec.durability == Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  // KEEP_ALL is bounded by the same per-instance limit as KEEP_LAST's depth (Fast DDS refuses a reader whose
+  // max_samples is below max_instances x max_samples_per_instance); memory is allocated as it is used.
+  qos.history().kind = spec.keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = spec.depth;
   auto& limits = qos.resource_limits();
   limits.max_samples_per_instance = spec.depth;
   limits.max_instances = keyed ? (spec.large_samples ? 64 : kMaxInstances) : 1;
-  limits.max_samples = limits.max_instances * spec.depth;
+  limits.max_samples = static_cast<int32_t>(
+      std::min<int64_t>(int64_t{limits.max_instances} * spec.depth, std::numeric_limits<int32_t>::max()));
   limits.allocated_samples = std::min(limits.max_samples, 256);
   if (spec.liveliness_lease.count() > 0) {
     qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
@@ -41,6 +47,9 @@ dds::DataWriterQos writer_qos(const QosSpec& spec, bool keyed) {
   // missed) every 100 ms instead of Fast DDS's 3 s: on a lossy link a lost command otherwise waits up to 3 s,
   // or is gone from the keep-last history before anyone asks (docs/DEPLOYMENT.md "QoS under loss").
   if (spec.reliability == Reliability::Reliable) qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  // A keep-all writer whose history is full waits for the readers' acknowledgments before write() gives up
+  // (Fast DDS waits 100 ms by default, too short for a reader that is draining a burst).
+  if (spec.keep_all) qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
   return qos;
 }
 

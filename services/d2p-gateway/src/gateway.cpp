@@ -28,11 +28,6 @@ d2p::Instant clock_now() {
                              .count()};
 }
 
-bool flowing(EngagementState s) {
-  return s == EngagementState::streaming || s == EngagementState::switching_offboard ||
-         s == EngagementState::arming || s == EngagementState::taking_off || s == EngagementState::engaged;
-}
-
 // At most one signing.rejected event per vehicle this often: a stranger's flood must not flood the bus.
 constexpr auto kSigningEventPeriod = std::chrono::seconds(10);
 
@@ -205,7 +200,14 @@ struct Gateway::Impl {
     {
       std::lock_guard lock(health_mutex);
       auto& e = twin_instances[m.publisher_id];
-      e.running = h.state() == msg::SERVICE_STATE_RUNNING;
+      // DEGRADED is a twin service that runs with some twins behind their grid (flight-dynamics names them):
+      // each of those is held by its own state age (stale_threshold_s), not the whole fleet by one late twin.
+      const bool degraded = h.state() == msg::SERVICE_STATE_DEGRADED;
+      if (degraded && !e.degraded)
+        hooks.log(config.twin_service + " DEGRADED (" + std::string(h.detail().c_str()) +
+                  "): each vehicle goes on while its own twin state is fresh");
+      e.degraded = degraded;
+      e.running = h.state() == msg::SERVICE_STATE_RUNNING || degraded;
       e.detail = std::string(h.instance_id().c_str()) + " state " + std::to_string(static_cast<int>(h.state())) +
                  (std::string(h.detail().c_str()).empty() ? "" : ": " + std::string(h.detail().c_str()));
     }
@@ -222,7 +224,7 @@ struct Gateway::Impl {
     apply_health(lost);
   }
 
-  // The twin is healthy while every known instance of it reports RUNNING. A lost instance stops the flow
+  // The twin is healthy while every known instance of it runs (RUNNING or DEGRADED). A lost instance stops the flow
   // first, even if another remains, because it may have been the one flying this vehicle; the remaining ones
   // then count for a later explicit ENGAGE.
   void apply_health(const std::string& lost) {
@@ -392,7 +394,8 @@ struct Gateway::Impl {
   std::vector<std::unique_ptr<Channel>> channels;
   std::map<std::string, Channel*, std::less<>> index;
   struct Instance {
-    bool running = false;
+    bool running = false;  // RUNNING or DEGRADED
+    bool degraded = false;
     std::string detail;
   };
   std::mutex health_mutex;
@@ -446,7 +449,7 @@ void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
                                             : d2p::EngagementRequest::disengage_hold;
   for (auto& ch : im.channels) {
     im.with(*ch, [&](d2p::Bridge& b, Impl::Output& out) {
-      if (flowing(b.engagement())) b.on_request(action, clock_now(), out);
+      if (d2p::setpoints_flow(b.engagement())) b.on_request(action, clock_now(), out);
     });
   }
   const auto end = Steady::now() + drain;

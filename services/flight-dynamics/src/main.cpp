@@ -109,8 +109,8 @@ class BusOutput : public tw::FleetOutput {
   vdt::bus::Writer<msg::VehicleState>& states_;
 };
 
-// Which twins cannot keep up: DEGRADED naming them (the D2P gateway stops forwarding a DEGRADED twin), RUNNING
-// again once every worker has gone 10 s without a stall.
+// Which twins cannot keep up: DEGRADED naming them (the D2P gateway holds each vehicle by its own twin's state
+// age, so one late twin does not stop the fleet), RUNNING again once every worker has gone 10 s without a stall.
 class BusHealth : public tw::FleetHealth {
  public:
   explicit BusHealth(vdt::runtime::ServiceContext& ctx) : ctx_(ctx) {}

@@ -72,7 +72,10 @@ RecorderConfig read_config(const config::Node& root, const std::vector<std::stri
       split->child("max_duration_s").fail("at least 1 s, or 0 for no split by duration");
   }
   c.queue_capacity = static_cast<size_t>(s.get_in("queue_capacity", 16, 1e8, 65536));
-  c.reader_history_depth = static_cast<int32_t>(s.get_in("reader_history_depth", 8, 100000, 1024));
+  if (s.has("reader_history_depth"))
+    s.child("reader_history_depth")
+        .fail("replaced by reader_max_samples: the readers keep all samples now, up to that many per topic");
+  c.reader_max_samples = static_cast<int32_t>(s.get_in("reader_max_samples", 256, 1e7, c.reader_max_samples));
   c.sync = s.get_choice("sync", {"none", "fdatasync"}, "none") == "fdatasync" ? mcap::SyncPolicy::kFdatasync
                                                                               : mcap::SyncPolicy::kNone;
   return c;

@@ -117,7 +117,7 @@ class Recorder {
     ctx_.log().info("recording.start", {{"file", recording.current_path().string()},
                                         {"topics", static_cast<int>(taps_.size())},
                                         {"queue_capacity", static_cast<long>(cfg_.queue_capacity)},
-                                        {"reader_history_depth", static_cast<long>(cfg_.reader_history_depth)}});
+                                        {"reader_max_samples", static_cast<long>(cfg_.reader_max_samples)}});
     ctx_.event(msg::SEVERITY_INFO, "recorder.started", "recording to " + recording.current_path().string());
 
     while (!ctx_.stop().wait_for(std::chrono::seconds(1))) check(recording);
@@ -142,14 +142,15 @@ class Recorder {
 
  private:
   // The topic's QoS with the recorder's own reader history: same reliability, durability and liveliness (so
-  // it matches every writer the topic's readers match), a deeper history so that no unread sample is
-  // overwritten in the reader.
+  // it matches every writer the topic's readers match), keep-all up to the configured bound so that no unread
+  // sample is overwritten in the reader.
   const bus::QosSpec& recorder_qos(const bus::QosSpec& spec) {
     for (const auto& q : qos_) {
       if (q->name == spec.name) return *q;
     }
     auto q = std::make_unique<bus::QosSpec>(spec);
-    q->depth = std::max(spec.depth, cfg_.reader_history_depth);
+    q->keep_all = true;
+    q->depth = std::max(spec.depth, cfg_.reader_max_samples);
     qos_.push_back(std::move(q));
     return *qos_.back();
   }
@@ -233,7 +234,7 @@ class Recorder {
       kv["hosts"] = join(std::vector<std::string>(hosts.begin(), hosts.end()));
     }
     kv["queue_capacity"] = std::to_string(cfg_.queue_capacity);
-    kv["reader_history_depth"] = std::to_string(cfg_.reader_history_depth);
+    kv["reader_max_samples"] = std::to_string(cfg_.reader_max_samples);
     kv["queue_high_water"] = std::to_string(recording.queue_high_water());
     uint64_t written = 0, overflow = 0, lost = 0, rejected = 0;
     const auto counts = recording.counts();

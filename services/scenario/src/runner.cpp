@@ -169,21 +169,41 @@ bool Runner::engage_aircraft(double timeout_s) {
 }
 
 // Before anything stops, so that the recording holds the disengagement too: Land if the aircraft is on the
-// ground already (it stays there), Hold if it is airborne (never an unasked landing).
+// ground already (it stays there), Hold if it is airborne (never an unasked landing). On the ground the
+// recording then goes on until the aircraft has disarmed, so that it ends with the flight over.
 void Runner::disengage_at_end() {
-  const auto e = engagement();
-  if (e == msg::ENGAGEMENT_DISENGAGED || !child("d2p-gateway") || !child("d2p-gateway")->running()) return;
+  if (!child("d2p-gateway") || !child("d2p-gateway")->running()) return;
   bool on_ground;
   {
     std::lock_guard lock(obs_.mutex);
     on_ground = obs_.have_physical && obs_.physical.landed_state() == msg::LANDED_STATE_ON_GROUND;
   }
-  say(std::string("disengaging to ") + (on_ground ? "Land (on the ground)" : "Hold"));
-  request(on_ground ? msg::ENGAGEMENT_ACTION_DISENGAGE_LAND : msg::ENGAGEMENT_ACTION_DISENGAGE_HOLD);
-  const auto end = Clock::now() + 5s;
-  while (Clock::now() < end && engagement() != msg::ENGAGEMENT_DISENGAGED) std::this_thread::sleep_for(20ms);
-  if (engagement() != msg::ENGAGEMENT_DISENGAGED) failures_.push_back("the gateway did not disengage within 5 s");
+  if (engagement() != msg::ENGAGEMENT_DISENGAGED) {
+    say(std::string("disengaging to ") + (on_ground ? "Land (on the ground)" : "Hold"));
+    request(on_ground ? msg::ENGAGEMENT_ACTION_DISENGAGE_LAND : msg::ENGAGEMENT_ACTION_DISENGAGE_HOLD);
+    const auto end = Clock::now() + 5s;
+    while (Clock::now() < end && engagement() != msg::ENGAGEMENT_DISENGAGED) std::this_thread::sleep_for(20ms);
+    if (engagement() != msg::ENGAGEMENT_DISENGAGED) failures_.push_back("the gateway did not disengage within 5 s");
+  }
+  if (on_ground) wait_for_disarm();
   std::this_thread::sleep_for(300ms);  // the recorder writes what it has received
+}
+
+// A landed aircraft disarms by itself (COM_DISARM_LAND after touchdown, 2 s in config/vehicle-sim.yaml, seen
+// through the 1 Hz HEARTBEAT); 8 s covers both with room.
+void Runner::wait_for_disarm() {
+  auto armed = [this] {
+    std::lock_guard lock(obs_.mutex);
+    return obs_.have_physical && obs_.physical.armed();
+  };
+  const auto begin = Clock::now();
+  while (Clock::now() - begin < 8s && armed()) std::this_thread::sleep_for(20ms);
+  if (armed()) {
+    failures_.push_back("the aircraft was still armed 8 s after the flight ended on the ground");
+    return;
+  }
+  say("aircraft disarmed on the ground (" + number(std::chrono::duration<double>(Clock::now() - begin).count()) +
+      " s after the end of the flight)");
 }
 
 void Runner::stop_all() {

@@ -71,6 +71,7 @@ class Runner {
   void request(msg::EngagementAction action);
   bool engage_aircraft(double timeout_s);
   void disengage_at_end();
+  void wait_for_disarm();
 
   // steps.cpp
   void fly(bus::Writer<msg::OperatorCommand>& commands);

@@ -28,9 +28,26 @@ struct ReportOptions {
 constexpr std::string_view kTwin = "vdt/twin/vehicle_state";
 constexpr std::string_view kPhysical = "vdt/physical/vehicle_state";
 
+// What a track's state was when the recording first and last saw it: whether the recording covers the whole
+// flight (disarmed before, landed and disarmed after) is read from these.
+struct Moment {
+  double t = 0;
+  bool armed = false;
+  msg::FlightMode flight_mode{};
+  msg::LandedState landed_state{};
+};
+
 struct Track {
   std::vector<double> t, vn, ve, vd, heading;
+  Moment first, last;
 };
+
+msg::Json moment_json(const Moment& m) {
+  return {{"time_s", m.t},
+          {"armed", m.armed},
+          {"flight_mode", std::string(msg::reflect::enum_name(m.flight_mode))},
+          {"landed_state", std::string(msg::reflect::enum_name(m.landed_state))}};
+}
 
 struct TopicSummary {
   std::string type;
@@ -80,6 +97,9 @@ int report(const ReportOptions& o) {
     tr.ve.push_back(v.velocity_ned_mps().y());
     tr.vd.push_back(v.velocity_ned_mps().z());
     tr.heading.push_back(heading_deg(v.attitude()));
+    const Moment now{tr.t.back(), v.armed(), v.flight_mode(), v.landed_state()};
+    if (tr.t.size() == 1) tr.first = now;
+    tr.last = now;
   });
 
   std::vector<std::string> pngs;
@@ -165,7 +185,11 @@ int report(const ReportOptions& o) {
   j["vehicle_tracks"] = msg::Json::array();
   for (const auto& [key, tr] : tracks)
     j["vehicle_tracks"].push_back(
-        {{"source", key.first}, {"vehicle_id", key.second}, {"samples", tr.t.size()}});
+        {{"source", key.first},
+         {"vehicle_id", key.second},
+         {"samples", tr.t.size()},
+         {"first", moment_json(tr.first)},
+         {"last", moment_json(tr.last)}});
   j["undecodable_messages"] = undecodable;
   for (const auto& p : problems) j["undecodable_topics"][p.topic] = p.reason;
   const auto json_path = std::filesystem::path(o.out_dir) / "summary.json";

@@ -61,7 +61,8 @@ TEST(MleAccuracy, NuggetIsRaisedOnlyWhenRCannotBeFactorised) {
   const Eigen::VectorXd y = eval(X, [](const Eigen::VectorXd& x) { return std::sin(3 * x[0]); });
   KrigingOptions o;
   o.nugget = 0.0;
-  o.fixed_theta = Eigen::VectorXd::Constant(1, 1e-3);
+  const Eigen::VectorXd theta = Eigen::VectorXd::Constant(1, 1e-3);
+  o.fixed_theta = theta;
   const Kriging k = Kriging::fit(X, y, o);
   EXPECT_GT(k.nugget(), 0.0);
   EXPECT_LE(k.nugget(), o.nugget_retry_max);

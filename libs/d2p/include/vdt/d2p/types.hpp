@@ -87,6 +87,13 @@ enum class EngagementState : std::uint8_t {
 
 std::string to_string(EngagementState s);
 
+// Whether the setpoint stream flows to the aircraft in this state: from the pre-stream PX4 wants before
+// Offboard, through arming and takeoff, to engaged. The one definition the bridge and the gateway use.
+constexpr bool setpoints_flow(EngagementState s) noexcept {
+  return s == EngagementState::streaming || s == EngagementState::switching_offboard ||
+         s == EngagementState::arming || s == EngagementState::taking_off || s == EngagementState::engaged;
+}
+
 // Heading of a body-to-NED quaternion, radians in (-pi, pi].
 double yaw_of(const Eigen::Quaterniond& q);
 // An angle wrapped into (-pi, pi].

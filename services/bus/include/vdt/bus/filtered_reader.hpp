@@ -11,13 +11,6 @@
 // measured); otherwise the reader's participant filters on arrival, before the sample is stored or handed over.
 #pragma once
 
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
-
-#include <atomic>
-#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -38,83 +31,22 @@ concept HasVehicleId = requires(const T& t) { t.vehicle_id(); };
 // participant that creates a FilteredReader, and by a writer's participant that should filter for them.
 void enable_vehicle_filter(Participant& participant);
 
-class FilteredReaderBase {
- public:
-  FilteredReaderBase(const FilteredReaderBase&) = delete;
-  FilteredReaderBase& operator=(const FilteredReaderBase&) = delete;
-
-  ReaderStats stats() const;
-  bool wait_for_writers(size_t n, std::chrono::milliseconds timeout) const;
-  const std::vector<std::string>& vehicles() const { return vehicles_; }
-
- protected:
-  // Throws BusError naming the topic when a vehicle id is empty, longer than 32 characters, or none is given.
-  FilteredReaderBase(Participant& participant, eprosima::fastdds::dds::Topic& topic, const QosSpec& qos,
-                     std::vector<std::string> vehicles);
-  virtual ~FilteredReaderBase();
-  void start();
-  void close();  // the DataReader, then the filtered topic; idempotent
-  virtual void drain(eprosima::fastdds::dds::DataReader& reader) = 0;
-  void count_received() { received_.fetch_add(1, std::memory_order_relaxed); }
-
- private:
-  struct Listener : eprosima::fastdds::dds::DataReaderListener {
-    explicit Listener(FilteredReaderBase& o) : owner(o) {}
-    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { owner.drain(*reader); }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
-      owner.matched_.store(static_cast<size_t>(s.current_count));
-    }
-    void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
-      owner.lost_.store(static_cast<uint64_t>(s.total_count));
-    }
-    void on_sample_rejected(eprosima::fastdds::dds::DataReader*,
-                            const eprosima::fastdds::dds::SampleRejectedStatus& s) override {
-      owner.rejected_.store(static_cast<uint64_t>(s.total_count));
-    }
-    FilteredReaderBase& owner;
-  };
-
-  Participant& participant_;
-  eprosima::fastdds::dds::Topic& topic_;
-  std::vector<std::string> vehicles_;
-  eprosima::fastdds::dds::DataReaderQos qos_;
-  Listener listener_{*this};
-  eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;  // deleted through the participant
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;              // deleted through the subscriber
-  std::atomic<uint64_t> received_{0}, lost_{0}, rejected_{0};
-  std::atomic<size_t> matched_{0};
-};
-
+// A reader of the samples of the named vehicles only. Throws BusError naming the topic when no vehicle id is
+// given or one is empty or longer than 32 characters.
 template <HasVehicleId T>
-class FilteredReader final : public FilteredReaderBase {
+class FilteredReader final : public ReaderBase {
  public:
   using Callback = std::function<void(const T&, const SampleMeta&)>;
 
   FilteredReader(Participant& participant, const Topic<T>& topic, std::vector<std::string> vehicles, Callback on_sample)
-      : FilteredReaderBase(participant, participant.topic<T>(topic.name), topic.qos, std::move(vehicles)),
+      : ReaderBase(participant, participant.topic<T>(topic.name), topic.qos, true, std::move(vehicles)),
         on_sample_(std::move(on_sample)) {
-    start();
+    start({});
   }
   ~FilteredReader() override { close(); }
 
  private:
-  void drain(eprosima::fastdds::dds::DataReader& reader) override {
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader.take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      SampleMeta meta;
-      meta.source_stamp_ns = to_ns(info.source_timestamp);
-      meta.reception_stamp_ns = to_ns(info.reception_timestamp);
-      meta.publisher_id = publisher_id_of(info.publication_handle);
-      meta.valid_data = info.valid_data;
-      meta.instance_state = info.instance_state == eprosima::fastdds::dds::ALIVE_INSTANCE_STATE ? InstanceState::Alive
-                            : info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
-                                ? InstanceState::Disposed
-                                : InstanceState::NoWriters;
-      if (info.valid_data) count_received();
-      on_sample_(sample_, meta);
-    }
-  }
+  void drain(eprosima::fastdds::dds::DataReader& reader) override { take_all(reader, sample_, on_sample_); }
 
   Callback on_sample_;
   T sample_;

@@ -17,11 +17,15 @@ struct QosSpec {
   std::string_view name;
   Reliability reliability;
   Durability durability;
-  int32_t depth;                              // KEEP_LAST depth per instance
+  int32_t depth;                              // KEEP_LAST depth per instance; with keep_all, the bound per instance
   std::chrono::milliseconds liveliness_lease;  // 0 = infinite
   // Samples of megabytes: published asynchronously (fragmented) and stored in history sized per sample, not
   // preallocated at the type's maximum.
   bool large_samples = false;
+  // KEEP_ALL: nothing is overwritten; a full history (depth samples of an instance, a configured limit) refuses the
+  // next sample instead, so a reliable writer waits and resends rather than a sample being lost. For the
+  // recorder and for a writer that must deliver a burst whole (`vdt pub --keep-all`), never for the streams.
+  bool keep_all = false;
 };
 
 // Fleet sizing for keyed topics: Fast DDS keeps only 10 instances by default and drops the rest silently.

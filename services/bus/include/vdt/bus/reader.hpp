@@ -5,12 +5,16 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "vdt/bus/participant.hpp"
 #include "vdt/bus/qos.hpp"
@@ -42,6 +46,8 @@ using WriterLostCallback = std::function<void(uint64_t publisher_id)>;
 uint64_t publisher_id_of(const eprosima::fastdds::dds::InstanceHandle_t& handle);
 int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t);
 
+// The untyped part of every reader: the DataReader, its listener and its counts. A reader may carry a vehicle
+// filter (FilteredReader, filtered_reader.hpp): then it reads through a ContentFilteredTopic of its topic.
 class ReaderBase {
  public:
   ReaderBase(const ReaderBase&) = delete;
@@ -50,18 +56,35 @@ class ReaderBase {
   ReaderStats stats() const;
   bool wait_for_writers(size_t n, std::chrono::milliseconds timeout) const;
   const std::string& topic_name() const { return topic_name_; }
+  // The vehicles a filtered reader receives; empty for a reader of the whole topic.
+  const std::vector<std::string>& vehicles() const { return vehicles_; }
 
  protected:
-  ReaderBase(Participant& participant, eprosima::fastdds::dds::Topic& topic, const QosSpec& qos, bool keyed);
+  // vehicle_filter: none for the whole topic; else the vehicle ids to receive (BusError naming the topic when
+  // the list is empty or an id is not 1 to 32 characters).
+  ReaderBase(Participant& participant, eprosima::fastdds::dds::Topic& topic, const QosSpec& qos, bool keyed,
+             std::optional<std::vector<std::string>> vehicle_filter = std::nullopt);
   virtual ~ReaderBase();
   // Starts delivery; called by the typed reader once its callbacks are set.
   void start(WriterLostCallback on_writer_lost);
-  // Deletes the DataReader, waiting for a callback in progress; idempotent.
+  // Deletes the DataReader (and its filtered topic), waiting for a callback in progress; idempotent.
   void close();
   virtual void drain(eprosima::fastdds::dds::DataReader& reader) = 0;
-  void count_received() { received_.fetch_add(1, std::memory_order_relaxed); }
+
+  // Takes every sample waiting in reader and hands each to on_sample with what the bus knows of it.
+  template <class T, class Callback>
+  void take_all(eprosima::fastdds::dds::DataReader& reader, T& sample, const Callback& on_sample) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      const SampleMeta meta = meta_of(info);
+      if (info.valid_data) received_.fetch_add(1, std::memory_order_relaxed);
+      on_sample(sample, meta);
+    }
+  }
 
  private:
+  static SampleMeta meta_of(const eprosima::fastdds::dds::SampleInfo& info);
+
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     explicit Listener(ReaderBase& o) : owner(o) {}
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { owner.drain(*reader); }
@@ -88,10 +111,13 @@ class ReaderBase {
   Participant& participant_;
   eprosima::fastdds::dds::Topic& topic_;
   std::string topic_name_;
+  std::vector<std::string> vehicles_;
+  bool filtered_ = false;
   eprosima::fastdds::dds::DataReaderQos qos_;
   Listener listener_{*this};
   WriterLostCallback on_writer_lost_;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // deleted through the subscriber
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered_topic_ = nullptr;  // deleted through the participant
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;                    // deleted through the subscriber
   std::atomic<uint64_t> received_{0}, lost_{0}, rejected_{0};
   std::atomic<size_t> matched_{0};
 };
@@ -108,25 +134,10 @@ class Reader final : public ReaderBase {
     start(std::move(on_writer_lost));
   }
   // The DataReader goes before this object's members, so no callback can run on a half-destroyed reader.
-  ~Reader() { close(); }
+  ~Reader() override { close(); }
 
  private:
-  void drain(eprosima::fastdds::dds::DataReader& reader) override {
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader.take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      SampleMeta meta;
-      meta.source_stamp_ns = to_ns(info.source_timestamp);
-      meta.reception_stamp_ns = to_ns(info.reception_timestamp);
-      meta.publisher_id = publisher_id_of(info.publication_handle);
-      meta.valid_data = info.valid_data;
-      meta.instance_state = info.instance_state == eprosima::fastdds::dds::ALIVE_INSTANCE_STATE ? InstanceState::Alive
-                            : info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
-                                ? InstanceState::Disposed
-                                : InstanceState::NoWriters;
-      if (info.valid_data) count_received();
-      on_sample_(sample_, meta);
-    }
-  }
+  void drain(eprosima::fastdds::dds::DataReader& reader) override { take_all(reader, sample_, on_sample_); }
 
   Callback on_sample_;
   T sample_;  // reused: no allocation per sample for fixed-size types

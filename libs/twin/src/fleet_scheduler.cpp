@@ -65,21 +65,26 @@ std::vector<std::vector<TwinConfig>> partition_vehicles(const std::vector<TwinCo
 }
 
 // Hands the group's output on to the owner's, noting whether this step handed out states (its state round).
+// Holds a step's states until the instant they are stamped with (flush), so that they leave on the grid instant
+// and not when the last twin of the worker has been computed. Events pass at once.
 class FleetScheduler::WorkerOutput : public FleetOutput {
  public:
   explicit WorkerOutput(FleetOutput& out) : out_(out) {}
-  void state(const msg::VehicleState& s) override {
-    handed_states = true;
-    out_.state(s);
+  void state(const msg::VehicleState& s) override { pending_.push_back(s); }
+  // Hands out the held states; true if there were any.
+  bool flush() {
+    if (pending_.empty()) return false;
+    for (const auto& s : pending_) out_.state(s);
+    pending_.clear();
+    return true;
   }
   void event(msg::Severity severity, const std::string& code, const std::string& text, const std::string& vehicle_id,
              std::uint32_t related_sequence) override {
     out_.event(severity, code, text, vehicle_id, related_sequence);
   }
-  bool handed_states = false;
-
  private:
   FleetOutput& out_;
+  std::vector<msg::VehicleState> pending_;  // reused: no allocation per round once it has grown
 };
 
 struct FleetScheduler::Worker {
@@ -262,14 +267,15 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
   std::int64_t epoch_real = (real_now / state_period_ns + 1) * state_period_ns;
   const std::int64_t epoch_mono = mono_now + (epoch_real - real_now);
   // Steps taken since the epoch, skipped ones included: step k+1 takes the twins to the grid instant
-  // epoch + (k+1) dt, and runs when the wall clock reaches that instant (its deadline), so a state is never
-  // handed out before the instant it is stamped with.
+  // epoch + (k+1) dt. It is computed as soon as step k's states are out, from the inputs that have arrived by
+  // then (as before, when it ran at its instant: inputs were drained before the wait), and its states are held
+  // until the wall clock reaches that instant (its deadline), so a state is never handed out before the instant
+  // it is stamped with, nor later by the time the worker takes to compute its group.
   std::int64_t k = 0;
 
   while (!stop.stop_requested()) {
     drain();
     const std::int64_t deadline = epoch_mono + (k + 1) * dt_ns;
-    if (!config_.lockstep) sleep_until_ns(deadline);
     if (!config_.lockstep) {
       // The stamps say when a state was valid on this host's wall clock. If that clock steps (NTP, an
       // operator, a faked clock), the grid is moved onto it, still on whole state periods, so that the
@@ -280,15 +286,16 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
       }
     }
     const std::int64_t stamp = config_.lockstep ? clock_ns(CLOCK_REALTIME) : epoch_real + (k + 1) * dt_ns;
-    w.output.handed_states = false;
     w.fleet->step(stamp);
     ++k;
+    if (!config_.lockstep) sleep_until_ns(deadline);
+    const bool handed_states = w.output.flush();
     const std::int64_t done = clock_ns(CLOCK_MONOTONIC);
     const bool finished = config_.duration_s > 0 && w.fleet->time_s() >= config_.duration_s - 1e-9;
     {
       std::lock_guard lock(w.stats_mutex);
       ++w.stats.steps;
-      if (w.output.handed_states) {
+      if (handed_states) {
         ++w.stats.state_rounds;
         if (!config_.lockstep) {
           w.stats.state_lateness.add(done - deadline);

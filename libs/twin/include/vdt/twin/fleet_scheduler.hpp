@@ -5,7 +5,9 @@
 //
 // The grid: every worker starts its deadlines on the same instant of the wall clock's state grid (a multiple of
 // the state period since the epoch), and a state is stamped with its grid instant, not with when it was
-// computed, so the states of every twin on every worker sit on one 100 Hz grid. A worker late by less than the
+// computed, so the states of every twin on every worker sit on one 100 Hz grid. A worker computes a step as
+// soon as the previous one's states are out and holds its states until their instant: they leave on the grid,
+// not as late as the worker's last twin takes to compute. A worker late by less than the
 // stall threshold catches up by stepping without sleeping; one further behind (a stall) skips ahead by whole
 // state periods, so its stamps stay on the grid, and says so in an Event naming its vehicles. Repeated stalls
 // (3 in 10 s) make those vehicles "behind" for FleetHealth (the service turns that into DEGRADED naming them).

@@ -14,5 +14,5 @@ recorder:
     max_bytes: 0           # 0 = no split by size; else at least 65536
     max_duration_s: 0      # 0 = no split by duration; else at least 1
   queue_capacity: 65536    # samples between the DDS threads and the writer thread; overflow is counted
-  reader_max_samples: 65536  # each DDS reader keeps all samples, up to this many unread per topic (256 .. 1e7)
+  reader_max_samples: 65536  # each DDS reader keeps all samples, up to this many unread per vehicle (256 .. 1e7)
   sync: none               # none (survives kill -9) | fdatasync (survives power loss, slower)

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <map>
+
 #include "flight.hpp"
 #include "vdt/faults/command.hpp"
 
@@ -62,12 +65,34 @@ TEST_P(Multihost, FliesTheSquareAcrossFourHosts) {
     // The launchers stop their services in reverse order, cleanly.
     const auto codes = site.stop_launchers();
     for (const auto& [host, rc] : codes) EXPECT_EQ(rc, 0) << host << "\n" << site.log_tail(site.work_dir() / (host + "-launch.log"));
-    // The recorder on the twin host kept the flight.
-    uintmax_t recorded = 0;
+    // The recorder on the twin host kept the flight, read back by the installed `vdt report`: a file closed
+    // cleanly, the twin's and the aircraft's states across the flight (the aircraft's ending on the ground),
+    // the setpoints the gateway host sent, and its own count of what it could not record.
+    fs::path recording;
     if (fs::exists(site.work_dir() / "twin" / "recordings"))
       for (const auto& e : fs::directory_iterator(site.work_dir() / "twin" / "recordings"))
-        if (e.path().extension() == ".mcap") recorded += e.file_size();
-    EXPECT_GT(recorded, 100'000u) << "the recorder kept " << recorded << " bytes";
+        if (e.path().extension() == ".mcap" && (recording.empty() || e.file_size() > fs::file_size(recording)))
+          recording = e.path();
+    ASSERT_FALSE(recording.empty()) << "no recording on the twin host";
+    const fs::path report_dir = site.work_dir() / "report";
+    ASSERT_NO_THROW(faults::must_run({(prefix / "bin" / "vdt").string(), "report", recording.string(), "--out",
+                                      report_dir.string()}));
+    std::ifstream summary_file(report_dir / "summary.json");
+    const auto report = nlohmann::json::parse(summary_file);
+    EXPECT_TRUE(report.value("clean_stop", false)) << report.dump(2);
+    std::map<std::string, nlohmann::json> tracks;
+    for (const auto& t : report["vehicle_tracks"]) tracks[t.value("source", "")] = t;
+    ASSERT_TRUE(tracks.count("twin") && tracks.count("physical")) << report.dump(2);
+    EXPECT_GT(tracks["twin"].value("samples", 0), 3000) << "30 s and more of the twin at 100 Hz";
+    EXPECT_GT(tracks["physical"].value("samples", 0), 300) << "the aircraft's telemetry across the flight";
+    EXPECT_EQ(tracks["physical"]["last"].value("landed_state", ""), "LANDED_STATE_ON_GROUND") << report.dump(2);
+    EXPECT_GT(report["topics"]["vdt/d2p/control_setpoint"].value("messages", 0), 600) << report.dump(2);
+    const auto& summary = report["metadata"]["vdt.recorder.summary"];
+    EXPECT_TRUE(summary.contains("total.lost") && summary.contains("total.overflow")) << summary.dump(2);
+    std::cout << "recorded on " << mode << ": " << tracks["twin"].value("samples", 0) << " twin and "
+              << tracks["physical"].value("samples", 0) << " aircraft states, "
+              << report["topics"]["vdt/d2p/control_setpoint"].value("messages", 0) << " setpoints, lost "
+              << summary.value("total.lost", "?") << ", overflow " << summary.value("total.overflow", "?") << std::endl;
   }
   EXPECT_TRUE(faults::namespaces_with_prefix(lab).empty()) << "namespaces left behind";
 }

@@ -64,9 +64,9 @@ std::vector<std::vector<TwinConfig>> partition_vehicles(const std::vector<TwinCo
   return groups;
 }
 
-// Hands the group's output on to the owner's, noting whether this step handed out states (its state round).
-// Holds a step's states until the instant they are stamped with (flush), so that they leave on the grid instant
-// and not when the last twin of the worker has been computed. Events pass at once.
+// Hands the group's output on to the owner's. A step's states are held until the instant they are stamped with
+// (flush), so that they leave on the grid instant and not when the last twin of the worker has been computed;
+// events pass at once.
 class FleetScheduler::WorkerOutput : public FleetOutput {
  public:
   explicit WorkerOutput(FleetOutput& out) : out_(out) {}

@@ -74,7 +74,7 @@ RecorderConfig read_config(const config::Node& root, const std::vector<std::stri
   c.queue_capacity = static_cast<size_t>(s.get_in("queue_capacity", 16, 1e8, 65536));
   if (s.has("reader_history_depth"))
     s.child("reader_history_depth")
-        .fail("replaced by reader_max_samples: the readers keep all samples now, up to that many per topic");
+        .fail("replaced by reader_max_samples: the readers keep all samples now, up to that many per vehicle of a topic");
   c.reader_max_samples = static_cast<int32_t>(s.get_in("reader_max_samples", 256, 1e7, c.reader_max_samples));
   c.sync = s.get_choice("sync", {"none", "fdatasync"}, "none") == "fdatasync" ? mcap::SyncPolicy::kFdatasync
                                                                               : mcap::SyncPolicy::kNone;

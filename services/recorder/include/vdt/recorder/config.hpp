@@ -27,11 +27,11 @@ struct RecorderConfig {
   uint64_t split_max_bytes = 0;                    // 0: no split by size
   std::chrono::nanoseconds split_max_duration{0};  // 0: no split by duration
   size_t queue_capacity = 65536;                   // samples between the DDS threads and the writer thread
-  // The recorder's DDS readers keep all samples (KEEP_ALL), up to this many unread ones per topic reader, all
-  // vehicles together: a bound set here, not Fast DDS's default. A keep-last reader history (the topics' own,
+  // The recorder's DDS readers keep all samples (KEEP_ALL), up to this many unread ones per vehicle (instance)
+  // of a topic: a bound set here, not Fast DDS's default. A keep-last reader history (the topics' own,
   // 8 on the streams, right for a live consumer) would overwrite a sample the recorder has not taken yet, and
   // Fast DDS counts such an overwrite nowhere; a full keep-all history instead refuses the sample, which a
-  // reliable writer then resends. Memory bound: this x sample size per topic, allocated as it is used.
+  // reliable writer then resends. Memory bound: this x vehicles x sample size per topic, allocated as it is used.
   int32_t reader_max_samples = 65536;
   mcap::SyncPolicy sync = mcap::SyncPolicy::kNone;
 

@@ -1,6 +1,8 @@
 #include "compression.hpp"
 
 #include <lz4frame.h>
+// For ZSTD_decompressBound (exported by libzstd, declared in its advanced section).
+#define ZSTD_STATIC_LINKING_ONLY
 #include <zstd.h>
 
 #include <algorithm>
@@ -124,6 +126,15 @@ void ChunkDecompressor::decompress(std::string_view compression, std::span<const
     if (frame != ZSTD_CONTENTSIZE_UNKNOWN && frame != expected_size)
       bad("zstd frame holds " + std::to_string(frame) + " bytes, header says " +
           std::to_string(expected_size));
+    // A frame that does not state its size (a streamed one) still bounds it by its blocks: a 1 kB chunk
+    // claiming 1.2 GB (found by the fuzzer) must be refused before the allocation, not after it.
+    if (frame == ZSTD_CONTENTSIZE_UNKNOWN) {
+      const unsigned long long bound = ZSTD_decompressBound(in.data(), in.size());
+      if (bound == ZSTD_CONTENTSIZE_ERROR) bad("payload is not a complete zstd frame");
+      if (expected_size > bound)
+        bad("header claims " + std::to_string(expected_size) + " bytes from " + std::to_string(in.size()) +
+            " compressed, beyond what its zstd blocks can hold (" + std::to_string(bound) + ")");
+    }
   }
   if (*kind == Compression::kLz4 && expected_size > max_lz4_output(in.size()))
     bad("header claims " + std::to_string(expected_size) + " bytes from " + std::to_string(in.size()) +

@@ -191,5 +191,27 @@ TEST(McapErrors, ChunkClaimingAnAbsurdSizeIsRefusedBeforeAllocating) {
   expect_error([&] { r.read_messages(); }, ErrorKind::kMalformed, path, chunk_at);
 }
 
+// Found by the mcap_reader fuzzer (tests/fuzz/long-run.sh): a 1055-byte file whose zstd chunk is a streamed
+// frame (no content size in its header) and whose chunk header claims 1.2 GB uncompressed. The reader used to
+// allocate and clear the 1.2 GB before decoding (5 s and 1.3 GB here, a libFuzzer timeout under load); the
+// frame's blocks bound what it can hold (ZSTD_decompressBound, which also finds this one's blocks incomplete),
+// so the claim is refused before any allocation.
+TEST(McapErrors, StreamedZstdChunkClaimingMoreThanItsBlocksCanHoldIsRefusedBeforeAllocating) {
+  const std::string path = std::string(VDT_SOURCE_DIR) + "/tests/unit/mcap/data/zstd-chunk-of-unstated-size-claiming-1.2GB.mcap";
+  try {
+    Reader r(path);
+    (void)r.read_messages();
+    ADD_FAILURE() << "the file was read";
+  } catch (const McapError& e) {
+    // Refused by the frame check before the allocation (this frame's blocks do not even add up), not by the
+    // decoder after it ("decoded N bytes, header says ...").
+    const std::string what = e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformed) << what;
+    EXPECT_TRUE(what.find("not a complete zstd frame") != std::string::npos ||
+                what.find("beyond what its zstd blocks can hold") != std::string::npos)
+        << what;
+  }
+}
+
 }  // namespace
 }  // namespace vdt::mcap

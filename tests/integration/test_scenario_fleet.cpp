@@ -16,46 +16,14 @@
 #include <vector>
 
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/files.hpp"
 
 namespace {
 namespace fs = std::filesystem;
+using vdt::testing::copy_config;
+using vdt::testing::log_tails;
 using vdt::testing::program_path;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void replace_all(std::string& s, const std::string& from, const std::string& to) {
-  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
-}
-
-fs::path copy_config(const fs::path& dir, const std::string& name, std::vector<std::pair<std::string, std::string>> subst) {
-  auto text = read_text(fs::path(VDT_SOURCE_DIR) / "config" / name);
-  for (const auto& [from, to] : subst) replace_all(text, from, to);
-  const auto out = dir / name;
-  std::ofstream(out) << text;
-  return out;
-}
-
-std::string log_tails(const fs::path& run_dir, size_t lines = 20) {
-  std::string out;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(run_dir, ec)) {
-    if (entry.path().extension() != ".log") continue;
-    std::vector<std::string> tail;
-    std::ifstream in(entry.path());
-    for (std::string line; std::getline(in, line);) {
-      tail.push_back(line);
-      if (tail.size() > lines) tail.erase(tail.begin());
-    }
-    out += "--- " + entry.path().filename().string() + "\n";
-    for (const auto& l : tail) out += l + "\n";
-  }
-  return out;
-}
+using vdt::testing::read_text;
 
 class FleetScenarioTest : public ::testing::Test {
  protected:

@@ -26,6 +26,7 @@
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/files.hpp"
 #include "vdt/testing/offboard_link.hpp"
 #include "vdt/testing/eventually.hpp"
 
@@ -40,14 +41,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using vdt::testing::eventually;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     (name + "-" + std::to_string(::getpid()) + "-" + std::to_string(vdt::testing::test_domain_id()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // The JSON log lines of `log` whose event is `event`.
 std::vector<json> log_events(const std::string& log, const std::string& event) {
@@ -157,7 +150,7 @@ json link_counters(const std::string& log, const std::string& link) {
 }
 
 TEST(SigningLink, ProvisionedOverUsbThenAStrangerOnTheRadioMovesNothing) {
-  const fs::path dir = temp_dir("signing-link");
+  const fs::path dir = vdt::testing::fresh_temp_dir("signing-link");
   fs::create_directories(dir / "aircraft");
   const fs::path ground_key = dir / "kp2-1.key";
   const fs::path aircraft_key = dir / "aircraft" / "kp2-1.key";
@@ -346,7 +339,7 @@ class Radio {
 TEST(SigningLink, GatewayCountsRejectedFramesInLinkStatusAndEvents) {
   const int domain = vdt::testing::test_domain_id();
   vdt::testing::clean_shared_memory(domain);
-  const fs::path dir = temp_dir("signing-gateway");
+  const fs::path dir = vdt::testing::fresh_temp_dir("signing-gateway");
   const fs::path key_file = dir / "kp2-1.key";
   ml::write_key_file(key_file, ml::random_key());
   const ml::SigningKey key = ml::read_key_file(key_file);

@@ -18,6 +18,7 @@
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/files.hpp"
 #include "vdt/testing/offboard_link.hpp"
 
 namespace {
@@ -27,14 +28,6 @@ namespace ml = vdt::mavlink;
 namespace mr = vdt::mavlink_router;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     (name + "-" + std::to_string(::getpid()) + "-" + std::to_string(vdt::testing::test_domain_id()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 const fs::path kSource = VDT_SOURCE_DIR;
 
@@ -182,7 +175,7 @@ TEST(VehicleSimProcess, OffboardLikeMavsdkAgainstPx4) {
 }
 
 TEST(VehicleSimProcess, SigningRequiredAndReplayRejected) {
-  const fs::path dir = temp_dir("vehicle-sim-signing");
+  const fs::path dir = vdt::testing::fresh_temp_dir("vehicle-sim-signing");
   const auto key = ml::SigningKey::from_passphrase("vehicle-sim integration");
   {
     std::ofstream k(dir / "key.hex");
@@ -252,7 +245,7 @@ TEST(VehicleSimProcess, ProgramEdge) {
   EXPECT_EQ(run_program(program, {"--version"}).exit_code, 0);
   const auto check = run_program(program, {"--config", (kSource / "config/vehicle-sim.yaml").string(), "--check-config"});
   EXPECT_EQ(check.exit_code, 0) << check.err;
-  const fs::path dir = temp_dir("vehicle-sim-bad");
+  const fs::path dir = vdt::testing::fresh_temp_dir("vehicle-sim-bad");
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"vehicle_sim:\n  link: {port: 14580, colour: red}\n", "colour"},
       {"vehicle_sim:\n  px4: {COM_OF_LOSS_T: 100}\n", "COM_OF_LOSS_T"},

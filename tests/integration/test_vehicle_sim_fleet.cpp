@@ -21,6 +21,7 @@
 #include "vdt/mavlink/mavlink.hpp"
 #include "vdt/mavlink_router/udp_socket.hpp"
 #include "vdt/testing/child_process.hpp"
+#include "vdt/testing/files.hpp"
 #include "vdt/testing/offboard_link.hpp"
 
 namespace {
@@ -30,14 +31,6 @@ namespace ml = vdt::mavlink;
 namespace mr = vdt::mavlink_router;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     (name + "-" + std::to_string(::getpid()) + "-" + std::to_string(vdt::testing::test_domain_id()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 const fs::path kSource = VDT_SOURCE_DIR;
 
@@ -149,7 +142,7 @@ fs::path write(const fs::path& dir, const std::string& name, const std::string& 
 }
 
 TEST(VehicleSimFleet, EachInstanceItsOwnSysidPortSpawnAndFailsafe) {
-  const fs::path dir = temp_dir("vehicle-sim-fleet");
+  const fs::path dir = vdt::testing::fresh_temp_dir("vehicle-sim-fleet");
   // Instance 2 leaves Offboard to Land rather than Hold: its own parameters on top of the shared ones.
   const fs::path cfg = write(dir, "fleet.yaml", R"(vehicle_sim:
   px4: {MAV_SYS_ID: 1, COM_OF_LOSS_T: 1.0, COM_OBL_RC_ACT: hold}
@@ -259,7 +252,7 @@ TEST(VehicleSimFleet, InstancesFromTheCommandLineOnTheShippedConfig) {
 }
 
 TEST(VehicleSimFleet, SharedLinkEachAnswersAsItsOwnSysid) {
-  const fs::path dir = temp_dir("vehicle-sim-shared");
+  const fs::path dir = vdt::testing::fresh_temp_dir("vehicle-sim-shared");
   const fs::path cfg = write(dir, "shared.yaml", R"(vehicle_sim:
   instances: {count: 2, shared_link: true, spawn_step_ned_m: [5, 0, 0]}
 )");
@@ -288,7 +281,7 @@ TEST(VehicleSimFleet, SharedLinkEachAnswersAsItsOwnSysid) {
 }
 
 TEST(VehicleSimFleet, BadFleetConfigurationNamesFileLineAndKey) {
-  const fs::path dir = temp_dir("vehicle-sim-fleet-bad");
+  const fs::path dir = vdt::testing::fresh_temp_dir("vehicle-sim-fleet-bad");
   const auto check = [&](const std::string& name, const std::string& text, const std::vector<std::string>& extra,
                          int code, const std::string& expect) {
     const fs::path cfg = write(dir, name, text);

@@ -169,14 +169,23 @@ TEST(XfoilDriver, TimeoutKillsAHungRunAndItsXvfb) {
 
 TEST(XfoilDriver, TimeoutMidSweepKeepsPointsAndReportsTheRest) {
   va::SweepSpec s = spec_4e5(20);
-  s.alpha_step_deg = 0.25;  // about 160 points, several seconds
+  s.alpha_step_deg = 0.1;  // about 400 points, many seconds even on a fast machine
   va::XfoilOptions o;
   o.timeout = std::chrono::milliseconds(1000);
   const auto r = va::run_sweep(va::AirfoilSpec::naca4("4412"), s, o);
   EXPECT_TRUE(r.timed_out);
   expect_partition(r);
   ASSERT_FALSE(r.failed.empty());
-  EXPECT_NE(r.failed.back().reason.find("timed out"), std::string::npos) << r.failed.back().reason;
+  // The positive branch runs first, so where the cut falls decides which angles were never reached: the failed
+  // list is sorted by angle, not by when XFOIL gave up, and may mix unconverged points with unreached ones.
+  std::size_t unreached = 0;
+  for (const auto& f : r.failed) {
+    const bool not_reached = f.reason.find("not reached: the run timed out") != std::string::npos;
+    const bool unconverged = f.reason.find("did not converge") != std::string::npos;
+    EXPECT_TRUE(not_reached || unconverged) << f.alpha_deg << ": " << f.reason;
+    if (not_reached) ++unreached;
+  }
+  EXPECT_GT(unreached, 0u);
 }
 
 TEST(XfoilDriver, MissingProgramsGiveAClearError) {

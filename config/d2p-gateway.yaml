@@ -43,6 +43,8 @@ d2p_gateway:
   twin_service: flight-dynamics        # the ServiceHealth that must be RUNNING for setpoints to flow
   require_twin_health: true
   link_status_rate_hz: 2               # vdt/d2p/link_status, and on every change of engagement/link/armed/mode
+  realtime_priority: 20                # the setpoint stream's thread at SCHED_FIFO 20 (0: the default policy);
+                                       # refused without CAP_SYS_NICE or RLIMIT_RTPRIO: event d2p.not_realtime
   allow_remote: false                  # true to reach a non-loopback aircraft address
   # signing:
   #   key_file: /etc/vdt/d2p-signing.key # 64 hex digits, mode 600; then every frame is signed and must be signed

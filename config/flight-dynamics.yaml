@@ -4,6 +4,8 @@ flight_dynamics:
   state_rate_hz: 100
   control_rate_hz: 500      # a multiple of state_rate_hz: states leave on an even grid
   workers: auto             # threads the twins are spread over: auto (one per core) or 1..256
+  realtime_priority: 20     # the workers at SCHED_FIFO 20, as PX4 runs its modules (0: the default policy);
+                            # refused without CAP_SYS_NICE or RLIMIT_RTPRIO: logged, event twins.not_realtime
   # The AeroDB comes from aerodb-service over the bus (the one it announces active, or aerodb_id: ID);
   # aerodb_file: PATH flies a file instead, for a run without aerodb-service.
   gains: control/kp2_gains.yaml

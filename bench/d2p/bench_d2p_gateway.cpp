@@ -24,6 +24,10 @@
 //                                 [--designs bus,timer,twin_arrival]   (bus, the baseline, is always one)
 //                                 [--breakdown]   (also subscribes to vdt/d2p/control_setpoint: twin stamp ->
 //                                                  the gateway making the setpoint, from its stamp_ns)
+//                                 [--realtime-priority P]   (SCHED_FIFO P for the gateway's setpoint stream,
+//                                                  as config/d2p-gateway.yaml ships, and for this program's twin
+//                                                  publisher and aircraft, as flight-dynamics and PX4 run;
+//                                                  0, the default, keeps every thread on the default policy)
 #include <poll.h>
 #include <unistd.h>
 
@@ -41,6 +45,7 @@
 #include <sstream>
 #include <thread>
 
+#include "vdt/app/realtime.hpp"
 #include "vdt/app/stop_signal.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
@@ -94,10 +99,11 @@ long vehicle_index(const char* id) {
   return end != id + 1 && *end == '\0' ? i : -1;
 }
 
-// --bus-probe DIR: the bus alone. The gateway's reader of the twin topic; while DIR/record exists, each
+// --bus-probe DIR [P]: the bus alone. The gateway's reader of the twin topic; while DIR/record exists, each
 // sample's arrival (vehicle index, wall clock, wall clock - stamp) is kept; DIR/ready appears once samples
-// flow; at SIGTERM the arrivals go to DIR/bus-arrivals.txt.
-int run_bus_probe(const fs::path& dir, int domain) {
+// flow; at SIGTERM the arrivals go to DIR/bus-arrivals.txt. With P, the listener's thread asks for SCHED_FIFO
+// P as the gateway's does, so the floor is taken under the same policy as the designs.
+int run_bus_probe(const fs::path& dir, int domain, int priority) {
   vdt::app::StopSignal stop;
   bus::ParticipantOptions o;
   o.name = "bench-bus-probe";
@@ -113,6 +119,8 @@ int run_bus_probe(const fs::path& dir, int domain) {
   std::atomic<std::uint64_t> received{0};
   bus::Reader<msg::VehicleState> reader(p, bus::topics::twin_state, [&](const msg::VehicleState& s, const bus::SampleMeta& meta) {
     const std::int64_t at = wall_ns();
+    thread_local const bool realtime_asked = (vdt::app::enter_realtime(priority), true);
+    (void)realtime_asked;
     if (!meta.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
     const long i = vehicle_index(s.vehicle_id().c_str());
     if (i < 0) return;
@@ -149,10 +157,13 @@ using Published = std::vector<std::vector<std::atomic<std::int64_t>>>;
 // N scripted aircraft, all served by one thread.
 class Fleet {
  public:
-  Fleet(std::size_t n, const Published& published, Window& window)
+  Fleet(std::size_t n, const Published& published, Window& window, int priority)
       : published_(published), window_(window) {
     for (std::size_t i = 0; i < n; ++i) aircraft_.push_back(std::make_unique<Aircraft>());
-    thread_ = std::jthread([this](std::stop_token s) { loop(s); });
+    thread_ = std::jthread([this, priority](std::stop_token s) {
+      vdt::app::enter_realtime(priority);
+      loop(s);
+    });
   }
   std::uint16_t port(std::size_t i) const { return aircraft_[i]->socket.local_address().port; }
   std::size_t armed() const {
@@ -257,10 +268,10 @@ struct Result {
 
 // One design over one window: a fresh child process and fresh aircraft sockets.
 void measure(const std::string& design, std::size_t n, double seconds, int domain, const Published& published,
-             const fs::path& dir, bus::Participant* breakdown, Result& result) {
+             const fs::path& dir, bus::Participant* breakdown, int priority, Result& result) {
   Window window;
   window.arrivals.resize(n);
-  Fleet fleet(n, published, window);
+  Fleet fleet(n, published, window, priority);
   std::vector<double> made_ms;
   std::optional<bus::Reader<msg::ControlSetpoint>> made;
   if (breakdown != nullptr && design != "bus") {
@@ -277,13 +288,14 @@ void measure(const std::string& design, std::size_t n, double seconds, int domai
     fs::remove(dir / "ready");
     fs::remove(dir / "record");
     fs::remove(dir / "bus-arrivals.txt");
-    child.emplace(fs::read_symlink("/proc/self/exe"), std::vector<std::string>{"--bus-probe", dir.string()}, env);
+    child.emplace(fs::read_symlink("/proc/self/exe"), std::vector<std::string>{"--bus-probe", dir.string(), std::to_string(priority)}, env);
   } else {
     std::ofstream cfg(dir / "d2p.yaml");
     cfg << "d2p_gateway:\n  vehicles:\n";
     for (std::size_t i = 0; i < n; ++i)
       cfg << "    - vehicle_id: v" << i << "\n      aircraft: {address: 127.0.0.1, port: " << fleet.port(i) << "}\n";
-    cfg << "  auto_engage: true\n  type_mask: velocity_yaw\n  require_twin_health: false\n  setpoint_trigger: " << design << "\n";
+    cfg << "  auto_engage: true\n  type_mask: velocity_yaw\n  require_twin_health: false\n  setpoint_trigger: " << design
+        << "\n  realtime_priority: " << priority << "\n";
     cfg.close();
     child.emplace(vdt::testing::program_path("d2p-gateway"), std::vector<std::string>{"--config", (dir / "d2p.yaml").string()}, env);
   }
@@ -335,7 +347,7 @@ void measure(const std::string& design, std::size_t n, double seconds, int domai
 }
 
 void run_case(const std::vector<std::string>& designs, std::size_t n, double seconds, double twin_rate, int rounds,
-              int domain, bool breakdown) {
+              int domain, bool breakdown, int priority) {
   const fs::path dir = fs::temp_directory_path() / ("bench-d2p-" + std::to_string(::getpid()) + "-" + std::to_string(n));
   fs::create_directories(dir);
   Published published(n);
@@ -349,6 +361,8 @@ void run_case(const std::vector<std::string>& designs, std::size_t n, double sec
   std::vector<std::string> ids;
   for (std::size_t i = 0; i < n; ++i) ids.push_back("v" + std::to_string(i));
   std::jthread twin([&](std::stop_token stop) {
+    const std::string scheduling = vdt::app::enter_realtime(priority);
+    std::printf("twin publisher, aircraft and gateway stream: %s\n", scheduling.c_str());
     auto next = Steady::now();
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / twin_rate));
     std::uint32_t seq = 0;
@@ -378,7 +392,7 @@ void run_case(const std::vector<std::string>& designs, std::size_t n, double sec
 
   std::map<std::string, Result> results;
   for (int r = 0; r < rounds; ++r)
-    for (const auto& d : designs) measure(d, n, seconds, domain, published, dir, breakdown ? &participant : nullptr, results[d]);
+    for (const auto& d : designs) measure(d, n, seconds, domain, published, dir, breakdown ? &participant : nullptr, priority, results[d]);
   twin.request_stop();
   twin.join();
   fs::remove_all(dir);
@@ -440,12 +454,13 @@ void run_case(const std::vector<std::string>& designs, std::size_t n, double sec
 int main(int argc, char** argv) {
   const char* env = std::getenv("VDT_DOMAIN_ID");
   const int domain = env ? std::atoi(env) : 91;
-  if (argc == 3 && std::strcmp(argv[1], "--bus-probe") == 0) {
-    return run_bus_probe(argv[2], domain);
+  if (argc == 4 && std::strcmp(argv[1], "--bus-probe") == 0) {
+    return run_bus_probe(argv[2], domain, std::atoi(argv[3]));
   }
   std::vector<std::size_t> fleets{1, 100};
   double seconds = 10.0, twin_rate = 100.0;
   int rounds = 1;
+  int priority = 0;
   bool breakdown = false;
   std::vector<std::string> designs{"bus", "timer", "twin_arrival"};
   for (int i = 1; i < argc; i += 2) {
@@ -478,16 +493,18 @@ int main(int argc, char** argv) {
         std::cerr << "--designs: bus (the baseline) must be one of them\n";
         return 2;
       }
+    } else if (a == "--realtime-priority") {
+      priority = std::clamp(std::atoi(argv[i + 1]), 0, 99);
     } else if (a == "--rounds") {
       rounds = std::max(1, std::atoi(argv[i + 1]));
     } else {
       std::cerr << "usage: bench_d2p_gateway [--vehicles 1,100] [--seconds 10] [--twin-rate 100] [--rounds 1]\n"
-                   "                         [--designs bus,timer,twin_arrival] [--breakdown]\n";
+                   "                         [--designs bus,timer,twin_arrival] [--breakdown] [--realtime-priority P]\n";
       return 2;
     }
   }
   std::printf("d2p-gateway benchmark: twin stamp -> setpoint datagram at the aircraft, timer vs twin_arrival trigger;\n"
               "baseline: the bus latency alone (twin stamp -> a bus reader in another process), same run\n");
-  for (std::size_t n : fleets) run_case(designs, n, seconds, twin_rate, rounds, domain, breakdown);
+  for (std::size_t n : fleets) run_case(designs, n, seconds, twin_rate, rounds, domain, breakdown, priority);
   return 0;
 }

@@ -13,6 +13,8 @@
 //     the bus with no observer at all.
 //
 // Run: bench_fleet [--seconds 5] [--sizes 1,10,30,100] [--plot docs/fleet_scaling.png] [--csv FILE]
+//                  [--realtime-priority P]   (the twins' workers at SCHED_FIFO P, in both parts; needs
+//                                             CAP_SYS_NICE outside a user namespace: with --no-netns)
 #include <sched.h>
 #include <signal.h>
 #include <sys/ioctl.h>
@@ -147,21 +149,24 @@ struct TwinsRow {
   double cpu_per_vehicle_pct = 0, rate_hz = 0, p99_ms = 0, max_ms = 0, rss_per_vehicle_kb = 0;
   std::uint64_t missed = 0, late_steps = 0, stalls = 0;
   double lockstep_us_per_step = 0, lockstep_speedup = 0;
+  std::string scheduling;  // the first worker's policy
 };
 
-TwinsRow measure_twins(int n, double seconds, const tw::VerifiedAeroDb& db) {
+TwinsRow measure_twins(int n, double seconds, const tw::VerifiedAeroDb& db, int priority) {
   TwinsRow row;
   row.n = n;
   {
     NullOutput out;
     tw::SchedulerConfig c;
     c.fleet.vehicles = vehicles(n);
+    c.realtime_priority = priority;
     const double rss0 = rss_kb();
     tw::FleetScheduler twins(c, out, out);
     twins.offer(db);
     twins.set_active(db.db->info().id);
     twins.start();
     while (!twins.started()) std::this_thread::sleep_for(5ms);
+    row.scheduling = twins.stats().front().scheduling;
     std::this_thread::sleep_for(500ms);  // settle: first steps, caches, page faults
     const double cpu0 = process_cpu_s(), t0 = now_s();
     const auto states0 = out.states.load();
@@ -211,11 +216,13 @@ struct BusRow {
   double fd_cpu_per_vehicle_pct = 0, fd_rss_mb = 0, rate_hz = 0, bandwidth_kbps = -1;
   double p99_ms = 0, max_ms = 0;
   std::uint64_t missed = 0, late_steps = 0, stalls = 0;
+  std::string scheduling;  // the workers' policy, from flight-dynamics's twins.scheduling line
 };
 
-fs::path write_fd_config(const fs::path& dir, int n) {
+fs::path write_fd_config(const fs::path& dir, int n, int priority) {
   std::ofstream out(dir / ("fd-" + std::to_string(n) + ".yaml"));
-  out << "flight_dynamics:\n  aerodb_file: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
+  out << "flight_dynamics:\n  realtime_priority: " << priority
+      << "\n  aerodb_file: " << (fs::path(VDT_BINARY_DIR) / "data" / "kp2_aerodb.json").string()
       << "\n  gains: " << (fs::path(VDT_SOURCE_DIR) / "config" / "control" / "kp2_gains.yaml").string()
       << "\n  vehicles:\n";
   for (const auto& v : vehicles(n))
@@ -227,6 +234,14 @@ fs::path write_fd_config(const fs::path& dir, int n) {
 void read_stop_line(const std::string& log, BusRow& row) {
   std::istringstream lines(log);
   for (std::string line; std::getline(lines, line);) {
+    if (line.find("twins.scheduling") != std::string::npos) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_object()) {
+        const auto& f = j.contains("workers") ? j : j.value("fields", nlohmann::json::object());
+        row.scheduling = f.value("workers", std::string("?"));
+      }
+      continue;
+    }
     if (line.find("twins.stopped") == std::string::npos) continue;
     try {
       const auto j = nlohmann::json::parse(line);
@@ -347,7 +362,7 @@ void observe_one(bus::Participant& participant, const bus::Topic<msg::VehicleSta
   });
 }
 
-BusResult measure_bus(const std::vector<int>& sizes, double seconds, const fs::path& dir, bool in_netns) {
+BusResult measure_bus(const std::vector<int>& sizes, double seconds, const fs::path& dir, bool in_netns, int priority) {
   BusResult result;
   bus::ParticipantOptions o;
   o.name = "bench-fleet-observer";
@@ -362,7 +377,7 @@ BusResult measure_bus(const std::vector<int>& sizes, double seconds, const fs::p
           if (m.valid_data) all.add(s);
         });
     vdt::testing::ChildProcess fd(vdt::testing::program_path("flight-dynamics"),
-                                  {"--config", write_fd_config(dir, n).string(), "--log-format", "json"});
+                                  {"--config", write_fd_config(dir, n, priority).string(), "--log-format", "json"});
     const double start = now_s();
     while (all.vehicles() < static_cast<std::size_t>(n) && now_s() - start < 60) std::this_thread::sleep_for(20ms);
     if (all.vehicles() < static_cast<std::size_t>(n)) {
@@ -424,12 +439,15 @@ int main(int argc, char** argv) {
   std::string plot_file, csv_file;
   bool no_netns = false, in_netns = false;
   int publish_n = 0;
+  int priority = 0;
   cli.add_option("--seconds", seconds, "measurement window per fleet size")->check(CLI::Range(1.0, 120.0));
   cli.add_option("--sizes", sizes, "fleet sizes; the first is the baseline")->delimiter(',');
   cli.add_option("--plot", plot_file, "write the scaling charts to this PNG");
   cli.add_option("--csv", csv_file, "write the table as CSV");
   cli.add_flag("--no-netns", no_netns, "do not enter a private network namespace (no bandwidth figures)");
   cli.add_flag("--in-netns", in_netns, "(internal) already in the private network namespace");
+  cli.add_option("--realtime-priority", priority, "SCHED_FIFO priority of the twins' workers (0: the default policy)")
+      ->check(CLI::Range(0, 99));
   cli.add_option("--publish", publish_n, "(internal) publish this many vehicles at 100 Hz on the bench topic");
   CLI11_PARSE(cli, argc, argv);
   if (publish_n > 0) return publish(publish_n);
@@ -465,16 +483,17 @@ int main(int argc, char** argv) {
 
   std::vector<TwinsRow> twins;
   for (int n : sizes) {
-    twins.push_back(measure_twins(n, seconds, verified));
+    twins.push_back(measure_twins(n, seconds, verified, priority));
     std::cerr << "  twins alone, N=" << n << " done\n";
   }
   const fs::path dir = fs::temp_directory_path() / ("bench-fleet-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const BusResult bus_result = measure_bus(sizes, seconds, dir, in_netns);
+  const BusResult bus_result = measure_bus(sizes, seconds, dir, in_netns, priority);
   fs::remove_all(dir);
 
   const TwinsRow& base = twins.front();
-  std::cout << "\n## The twins alone (libs/twin FleetScheduler, workers = one per core), baseline N=" << base.n << "\n\n"
+  std::cout << "\n## The twins alone (libs/twin FleetScheduler, workers = one per core, " << base.scheduling
+            << "), baseline N=" << base.n << "\n\n"
             << "| N | workers | CPU/vehicle % core | ratio | states/vehicle/s | p99 lateness ms | max ms | missed 100 Hz "
                "deadlines | late 500 Hz steps | stalls | memory/vehicle kB | lockstep CPU us/step | ratio | lockstep x "
                "real time |\n"
@@ -489,7 +508,8 @@ int main(int argc, char** argv) {
 
   if (!bus_result.rows.empty()) {
     const BusRow& b = bus_result.rows.front();
-    std::cout << "\n## flight-dynamics on the bus, one observer of every vehicle, baseline N=" << b.n << "\n\n"
+    std::cout << "\n## flight-dynamics on the bus, one observer of every vehicle (workers: " << b.scheduling
+              << "), baseline N=" << b.n << "\n\n"
               << "| N | CPU/vehicle % core | ratio | RSS MB | states/vehicle/s at the observer | p99 lateness ms | max ms "
                  "| missed 100 Hz deadlines | late 500 Hz steps | stalls | bus kB/s | kB/s per vehicle | ratio |\n"
               << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -9,6 +9,8 @@
 #include <deque>
 #include <stdexcept>
 
+#include "vdt/app/realtime.hpp"
+
 namespace vdt::twin {
 namespace {
 
@@ -254,6 +256,11 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
     w.inbox_changed.wait_for(lock, stop, std::chrono::milliseconds(20), [&w] { return !w.inbox.empty(); });
   }
   if (stop.stop_requested()) return;
+  {
+    const std::string scheduling = app::enter_realtime(config_.lockstep ? 0 : config_.realtime_priority);
+    std::lock_guard lock(w.stats_mutex);
+    w.stats.scheduling = scheduling;
+  }
   w.started = true;
 
   const double control_hz = config_.fleet.control_rate_hz, state_hz = config_.fleet.state_rate_hz;

@@ -119,6 +119,7 @@ GatewayConfig read_config(const config::Node& root) {
                                                                                              : d2p::DisengageAction::hold;
   c.twin_service = s.get<std::string>("twin_service", c.twin_service);
   c.link_status_rate_hz = s.get_in("link_status_rate_hz", 0.1, 50.0, c.link_status_rate_hz);
+  c.realtime_priority = static_cast<int>(s.get_in("realtime_priority", 0, 99, 0));
   if (auto sig = s.find("signing")) c.signing_key_file = sig->get_path("key_file");
   for (const auto& v : c.vehicles) {
     try {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "messages.hpp"
+#include "vdt/app/realtime.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/mavlink/key_file.hpp"
@@ -153,6 +154,11 @@ struct Gateway::Impl {
       index.emplace(v.vehicle_id, channels.back().get());
     }
     twin_reader.emplace(p, bus::topics::twin_state, [this](const msg::VehicleState& s, const bus::SampleMeta& m) {
+      // Fast DDS 2.9 has no setting for its receive threads' policy (2.10's ThreadSettings), so the thread that
+      // hands twin samples over asks for the stream's policy itself, once: a due sample then reaches the stream
+      // thread without waiting for a CFS slot on a busy core.
+      thread_local const bool realtime_asked = (app::enter_realtime(config.realtime_priority), true);
+      (void)realtime_asked;
       if (!m.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
       const auto it = index.find(std::string(s.vehicle_id().c_str()));
       if (it == index.end()) return;
@@ -421,7 +427,23 @@ GatewayStats Gateway::stats() const {
 
 void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
   Impl& im = *impl_;
-  std::jthread receiver([&im](std::stop_token s) { im.receive_loop(s); });
+  // This thread sends every setpoint (on the due twin sample's hand-over, or on its tick): at SCHED_FIFO the
+  // hand-over wakes it at once, whatever else shares the cores.
+  if (const std::string scheduling = app::enter_realtime(im.config.realtime_priority);
+      im.config.realtime_priority > 0 && !app::is_realtime(scheduling)) {
+    im.hooks.log("setpoint stream: " + scheduling);
+    im.hooks.event(d2p::EventSeverity::warning, "d2p.not_realtime",
+                   "realtime_priority " + std::to_string(im.config.realtime_priority) +
+                       " was refused; the setpoint stream runs on the default policy", "");
+  } else {
+    im.hooks.log("setpoint stream: " + scheduling);
+  }
+  // The aircraft's telemetry shares the channels' locks with the stream: on the default policy, a receive
+  // thread preempted while holding one would make the real-time stream wait for it.
+  std::jthread receiver([&im](std::stop_token s) {
+    app::enter_realtime(im.config.realtime_priority);
+    im.receive_loop(s);
+  });
   const d2p::Bridge& first = im.channels.front()->bridge;  // every bridge shares period and phase
   const auto period = first.stream_period();
   // Absolute deadlines start + phase + k * period, on the bridges' slot grid: a late tick does not shift the

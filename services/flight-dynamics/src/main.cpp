@@ -9,6 +9,7 @@
 
 #include "vdt/aero/aerodb_io.hpp"
 #include "vdt/aero/error.hpp"
+#include "vdt/app/realtime.hpp"
 #include "vdt/bus/filtered_reader.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
@@ -29,6 +30,7 @@ struct Config {
   double control_rate_hz = 500.0;  // a multiple of the 100 Hz state rate, so states leave on a 10 ms grid
   double duration_s = 0.0;         // 0: until stopped
   unsigned workers = 0;            // 0: one per core
+  int realtime_priority = 0;       // SCHED_FIFO priority of the workers; 0: the default policy
   std::optional<std::filesystem::path> aerodb_file;  // stand-alone: fly on this file, not on the bus's
   std::string aerodb_id;                             // from the bus: this database (empty: the active one)
   std::optional<std::filesystem::path> gains;
@@ -52,6 +54,7 @@ Config read_config(const vdt::config::Node& root) {
     if (n < 1 || n > 256) node.fail("between 1 and 256 worker threads, or auto (one per core)");
     c.workers = static_cast<unsigned>(n);
   }
+  c.realtime_priority = static_cast<int>(s.get_in("realtime_priority", 0, 99, 0));
   c.duration_s = s.get_in("duration_s", 0, 1e6, 0.0);
   if (s.has("aerodb")) s.child("aerodb").fail("the AeroDB now comes from aerodb-service over the bus: remove this key "
                                               "(or name a file for a stand-alone run with aerodb_file)");
@@ -128,6 +131,24 @@ class BusHealth : public tw::FleetHealth {
   vdt::runtime::ServiceContext& ctx_;
 };
 
+// Once, when the twins start: the policy each worker runs under. A refused real-time request is a warning on
+// the event topic too, since the twins' deadlines then depend on how busy the host is.
+void report_scheduling(vdt::runtime::ServiceContext& ctx, const tw::FleetScheduler& twins, int asked) {
+  std::string policies;
+  bool refused = false;
+  for (const auto& w : twins.stats()) {
+    policies += (policies.empty() ? "" : "; ") + w.scheduling;
+    refused = refused || (asked > 0 && !vdt::app::is_realtime(w.scheduling));
+  }
+  if (!refused) {
+    ctx.log().info("twins.scheduling", {{"workers", policies}});
+    return;
+  }
+  ctx.log().warn("twins.scheduling", {{"workers", policies}});
+  ctx.event(msg::SEVERITY_WARNING, "twins.not_realtime",
+            "realtime_priority " + std::to_string(asked) + " was refused; the twins run on the default policy");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,6 +184,7 @@ int main(int argc, char** argv) {
     sc.workers = config.workers;
     sc.lockstep = config.lockstep;
     sc.duration_s = config.duration_s;
+    sc.realtime_priority = config.realtime_priority;
     tw::FleetScheduler twins(sc, output, health);
     ctx.log().info("twins.workers", {{"workers", twins.workers()}, {"vehicles", config.vehicles.size()}});
     if (config.aerodb_file) {
@@ -219,6 +241,7 @@ int main(int argc, char** argv) {
     while (!ctx.stop().stop_requested() && !twins.finished()) {
       if (!was_started && twins.started()) {
         was_started = true;
+        report_scheduling(ctx, twins, config.realtime_priority);
         ctx.set_health(msg::SERVICE_STATE_RUNNING, "");
       }
       ctx.stop().wait_for(std::chrono::milliseconds(was_started ? 100 : 20));

@@ -3,7 +3,10 @@
 // behind reported (an Event naming it, FleetHealth "behind") while the twins of the other worker keep every
 // deadline of the grid.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
+#include <future>
 #include <map>
 #include <mutex>
 #include <set>
@@ -207,6 +210,48 @@ TEST(FleetScheduler, LockstepFliesTheDurationOnEveryWorker) {
   std::lock_guard lock(rec.mutex);
   for (const auto& [id, stamps] : rec.stamps) EXPECT_EQ(stamps.size(), 200u) << id;
   for (const auto& w : twins.stats()) EXPECT_EQ(w.steps, 1000u);
+}
+
+// A worker asked for SCHED_FIFO runs under it where the process may (root, CAP_SYS_NICE, an RLIMIT_RTPRIO),
+// and otherwise flies on the default policy and says why: what its stats say is what the kernel reports for
+// the worker's own thread. Lockstep never asks.
+TEST(FleetScheduler, WorkersRunUnderTheRealTimePolicyAskedForOrSayWhyNot) {
+  const auto db = load_handbook();
+  for (const bool lockstep : {false, true}) {
+    Recorder rec;
+    auto config = fleet_of(2, 2);
+    config.realtime_priority = 20;
+    config.lockstep = lockstep;
+    FleetScheduler twins(config, rec, rec);
+    twins.offer(db);
+    twins.set_active(db.db->info().id);
+    twins.start();
+    wait_until(twins, [&] { return twins.started(); }, 20s);
+    ASSERT_TRUE(twins.started());
+    for (const std::string id : {"kp2-1", "kp2-2"}) {
+      std::promise<std::pair<int, int>> seen;
+      twins.post(id, [&seen](Fleet&) {
+        sched_param p{};
+        int policy = 0;
+        pthread_getschedparam(pthread_self(), &policy, &p);
+        seen.set_value({policy, p.sched_priority});
+      });
+      auto f = seen.get_future();
+      ASSERT_EQ(f.wait_for(10s), std::future_status::ready) << id;
+      const auto [policy, priority] = f.get();
+      const std::string said = twins.stats()[static_cast<std::size_t>(twins.worker_of(id))].scheduling;
+      if (lockstep) {
+        EXPECT_EQ(policy, SCHED_OTHER) << id;
+        EXPECT_EQ(said, "SCHED_OTHER") << id;
+      } else if (policy == SCHED_FIFO) {
+        EXPECT_EQ(priority, 20) << id;
+        EXPECT_EQ(said, "SCHED_FIFO 20") << id;
+      } else {
+        EXPECT_EQ(policy, SCHED_OTHER) << id;
+        EXPECT_EQ(said.rfind("SCHED_OTHER (SCHED_FIFO 20 refused: ", 0), 0u) << id << ": " << said;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -45,6 +45,11 @@ struct SchedulerConfig {
   std::chrono::milliseconds stall_threshold{100};
   int stalls_to_degrade = 3;                   // within stall_window
   std::chrono::milliseconds stall_window{10'000};
+  // Realtime only: the workers ask for SCHED_FIFO at this priority (1..99), as PX4 runs its modules, so that
+  // a twin's deadline is not lost to the observers and bus threads sharing its cores. 0: the default policy.
+  // Refused (no CAP_SYS_NICE, a user namespace): the worker runs on the default policy and says so in its
+  // stats. Never in lockstep, where a worker computes without sleeping and would starve its core.
+  int realtime_priority = 0;
 };
 
 // The owner hears which twins cannot keep up with the wall clock.
@@ -68,6 +73,7 @@ struct WorkerStats {
   std::uint64_t stalls = 0;            // times it skipped ahead
   std::uint64_t skipped_steps = 0;     // grid steps skipped by those stalls
   LatenessHistogram state_lateness;    // grid instant of a state round -> its states handed out (realtime only)
+  std::string scheduling;              // the policy the worker runs under, and why not the one asked for
   double cpu_s = 0.0;                  // CPU time of the worker thread
   bool behind = false;
 };

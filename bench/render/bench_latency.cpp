@@ -6,13 +6,14 @@
 //     time per frame (what a zero-cost transport and browser would leave).
 //     Each frame's latency is split into its stages from the stamps in the frame header and the page's own:
 //     state age when picked, GL render + read-back, HUD + JPEG, hand-off to the WebSocket, WebSocket to the page,
-//     decode (createImageBitmap), draw + code read.
-//     Two designs of the renderer run one after the other with the same twin, console and browser script:
-//     "before" (frame_trigger timer, stages sequential: the renderer as it was) and "after" (twin_arrival,
-//     overlapped stages), so both figures come from the same run on the same load.
+//     decode, draw + code read.
+//     Three designs run one after the other with the same twin, console and browser script, so all figures come
+//     from the same run on the same load: "before" (frame_trigger timer, stages sequential, the page decoding
+//     with createImageBitmap: the renderer and page as they were), "bitmap" (twin_arrival, overlapped stages,
+//     the page still on createImageBitmap) and "after" (the same renderer, the page on WebCodecs' ImageDecoder).
 //   key-to-bus: the page's keydown of the dead-man to the first OperatorCommand heard on the bus. Baseline in the
 //     same run: half the page-to-console WebSocket round trip. Measured in the last design's run.
-//   build/bench/bench_latency [--seconds 20] [--presses 30] [--stereo] [--rate 30] [--designs before,after]
+//   build/bench/bench_latency [--seconds 20] [--presses 30] [--stereo] [--rate 30] [--designs before,bitmap,after]
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
@@ -24,6 +25,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "load_average.hpp"
@@ -58,7 +60,16 @@ using vdt::bench::load_average;
 
 struct Design {
   std::string name, yaml;
+  std::string page_query;  // appended to the console's URL: which decoder the page uses
 };
+
+std::vector<std::string> split_list(const std::string& csv) {
+  std::vector<std::string> out;
+  std::istringstream s(csv);
+  for (std::string x; std::getline(s, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
 
 struct Run {
   json browser;
@@ -88,7 +99,7 @@ void print_breakdown(const json& rows) {
 int main(int argc, char** argv) {
   int seconds = 20, presses = 30, rate = 30;
   bool stereo = false;
-  std::string designs_arg = "before,after";
+  std::string designs_arg = "before,bitmap,after";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--seconds") && i + 1 < argc) seconds = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--presses") && i + 1 < argc) presses = std::stoi(argv[++i]);
@@ -96,7 +107,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--stereo")) stereo = true;
     else if (!std::strcmp(argv[i], "--designs") && i + 1 < argc) designs_arg = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_latency [--seconds N] [--presses N] [--stereo] [--rate HZ] [--designs before,after]\n");
+      std::fprintf(stderr, "usage: bench_latency [--seconds N] [--presses N] [--stereo] [--rate HZ] [--designs before,bitmap,after]\n");
       return 64;
     }
   }
@@ -141,13 +152,17 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   const std::string common = "vr_renderer:\n  rate_hz: " + std::to_string(rate) + "\n  stereo: " + (stereo ? "true" : "false") + "\n";
   std::vector<Design> designs;
-  for (const auto& d : std::vector<std::string>{"before", "after"}) {
-    if (designs_arg.find(d) == std::string::npos) continue;
+  for (const auto& d : split_list(designs_arg)) {
+    if (d != "before" && d != "bitmap" && d != "after") {
+      std::fprintf(stderr, "--designs: '%s' is not one of before, bitmap, after\n", d.c_str());
+      return 64;
+    }
     designs.push_back({d, common + (d == "before" ? "  frame_trigger: timer\n  overlap_stages: false\n"
-                                                  : "  frame_trigger: twin_arrival\n  overlap_stages: true\n")});
+                                                  : "  frame_trigger: twin_arrival\n  overlap_stages: true\n"),
+                       d == "after" ? "" : "?decoder=bitmap"});
   }
   if (designs.empty()) {
-    std::fprintf(stderr, "--designs: before and/or after\n");
+    std::fprintf(stderr, "--designs: one or more of before, bitmap, after\n");
     return 64;
   }
   std::printf("load average at start %s (1/5/15 min)\n", load_average().c_str());
@@ -176,7 +191,7 @@ int main(int argc, char** argv) {
     const int p = last ? presses : 0;
     const auto r = vdt::testing::run_program(
         VDT_NODE_EXECUTABLE,
-        {std::string(VDT_SOURCE_DIR) + "/tests/browser/latency_bench.mjs", "--url", "http://127.0.0.1:" + std::to_string(cport) + "/",
+        {std::string(VDT_SOURCE_DIR) + "/tests/browser/latency_bench.mjs", "--url", "http://127.0.0.1:" + std::to_string(cport) + "/" + designs[di].page_query,
          "--seconds", std::to_string(seconds), "--presses", std::to_string(p)},
         std::chrono::seconds(seconds + p + 120), {{"CHROMIUM", "/usr/bin/chromium"}});
     const auto status = vdt::testing::run_program("/usr/bin/curl", {"-s", "http://127.0.0.1:" + std::to_string(rport) + "/status.json"});
@@ -205,9 +220,10 @@ int main(int argc, char** argv) {
     const auto& st = runs[di].status;
     const auto lat = res["latency_ms"].get<std::vector<double>>();
     const double pipeline_ms = st.value("mean_pipeline_ms", std::nan(""));
-    std::printf("\n%s (frame_trigger %s, overlap_stages %s): renderer %s, %s %dx%d at %d Hz target, %.1f fps measured\n",
+    std::printf("\n%s (frame_trigger %s, overlap_stages %s, page decoder %s): renderer %s, %s %dx%d at %d Hz target, %.1f fps measured\n",
                 designs[di].name.c_str(), st.value("frame_trigger", std::string("?")).c_str(),
-                st.value("overlap_stages", false) ? "true" : "false", st.value("gl", std::string("?")).c_str(),
+                st.value("overlap_stages", false) ? "true" : "false", res.value("decoder", std::string("?")).c_str(),
+                st.value("gl", std::string("?")).c_str(),
                 stereo ? "stereo" : "mono", st.value("width", 0), st.value("height", 0), rate, st.value("fps", 0.0));
     std::printf("  state-to-photon  p50 %6.1f ms  p99 %6.1f ms  (%zu frames decoded in the page over %d s; frames on twin "
                 "arrival %d, on the timer %d)\n",

@@ -110,6 +110,7 @@ try {
   result.latency_p99_ms = quantile(result.latency_ms, 0.99);
   result.frames_decoded = await page.evaluate(() => window.__vdt.stream.decoded);
   result.frames_received = await page.evaluate(() => window.__vdt.stream.frames);
+  result.decoder = await page.evaluate(() => window.__vdt.stream.decoder);
   step('views');
 
   if (args.xr) {

@@ -36,6 +36,7 @@ try {
   result.breakdown = await page.evaluate(() => window.__vdt.stream.breakdown.slice());
   result.frames_received = await page.evaluate(() => window.__vdt.stream.frames);
   result.frames_decoded = await page.evaluate(() => window.__vdt.stream.decoded);
+  result.decoder = await page.evaluate(() => window.__vdt.stream.decoder);
   result.presses = [];
   for (let i = 0; i < Number(args.presses || 30); i++) {
     await page.keyboard.down('Space');

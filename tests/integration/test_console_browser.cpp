@@ -217,6 +217,9 @@ TEST(ConsoleBrowser, FlyEngageViewsXrAndStaleInHeadlessChromium) {
     EXPECT_TRUE(std::filesystem::exists(artefacts / (std::string("view-") + v + ".png"))) << v;
   }
   EXPECT_GT(r["frames_decoded"].get<int>(), 30);
+  // Served from 127.0.0.1 the page is a secure context, so Chromium gives it WebCodecs' ImageDecoder: the page
+  // must use it there (stream.mjs), and the WebXR views below draw its VideoFrames.
+  EXPECT_EQ(r.value("decoder", std::string()), "webcodecs");
   ASSERT_FALSE(r["latency_p50_ms"].is_null());
   std::cout << "state-to-photon (state stamp to frame decoded in the page): p50 " << r["latency_p50_ms"] << " ms, p99 "
             << r["latency_p99_ms"] << " ms over " << r["latency_ms"].size() << " frames\n";

@@ -101,10 +101,11 @@ function showEvent(e) {
 function openRenderer(url) {
   if (!url || stream) return;
   const wsUrl = url.replace(/^http/, 'ws') + '/ws';
+  const decoder = new URLSearchParams(location.search).get('decoder') ?? undefined;
   stream = vdt.stream = new RendererStream(wsUrl, $('view-canvas'), (h, code, latency) => {
     $('frame-info').textContent = `frame ${h.frame} · ${h.width}x${h.height}${h.stereo ? ' stereo' : ''} · state #${code ? code.sequence : '?'}` +
       (latency !== null ? ` · ${latency.toFixed(0)} ms state-to-photon` : '');
-  });
+  }, { decoder });
 }
 
 function connect() {

@@ -1,13 +1,37 @@
 // The renderer's frames over its WebSocket: each binary message is a header (80 bytes in version 2, see
 // services/vr-renderer/src/frame_header.hpp; the JPEG starts where the header says) and a JPEG. Frames are
-// decoded off the main thread (createImageBitmap), drawn on a canvas, and the code in the pixels is read back to
-// measure state-to-photon latency (state stamp to decoded frame, one clock). Version 2 headers carry the
-// renderer's stage stamps, so each frame's latency is also split into its stages (breakdown).
+// decoded off the main thread, drawn on a canvas, and the code in the pixels is read back to measure
+// state-to-photon latency (state stamp to decoded frame, one clock). Version 2 headers carry the renderer's stage
+// stamps, so each frame's latency is also split into its stages (breakdown).
+//
+// Decoder: WebCodecs' ImageDecoder where the page has it (a secure context: localhost, or HTTPS), else
+// createImageBitmap of a Blob. ImageDecoder reads the bytes where they are; a Blob is first registered with the
+// browser process and read back, which in headless Chromium on llvmpipe made createImageBitmap 1.6-1.9x slower
+// for a 1280x720 frame (docs/VR_CONSOLE.md). `?decoder=bitmap` in the page URL forces the fallback.
 import { readFrameCode } from './frame_code.mjs';
 
 export const HEADER_BYTES = 40;  // the smallest header (version 1)
 const nsToMs = (v) => Number(v) / 1e6;
 const DECODE_TIMEOUT_MS = 1500;
+
+export function chooseDecoder(requested) {
+  const webcodecs = typeof ImageDecoder === 'function';
+  if (requested === 'bitmap' || !webcodecs) return 'bitmap';
+  return 'webcodecs';
+}
+
+// Resolves to something drawImage and texImage2D take (a VideoFrame or an ImageBitmap), closed by its owner.
+function decodeJpeg(decoder, bytes) {
+  if (decoder === 'webcodecs') {
+    const d = new ImageDecoder({ data: bytes, type: 'image/jpeg', colorSpaceConversion: 'none' });
+    return d.decode().then((r) => r.image).finally(() => d.close());
+  }
+  return createImageBitmap(new Blob([bytes], { type: 'image/jpeg' }),
+                           { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });  // no extra passes
+}
+
+const widthOf = (image) => image.displayWidth ?? image.width;
+const heightOf = (image) => image.displayHeight ?? image.height;
 
 export function parseHeader(buf) {
   const v = new DataView(buf);
@@ -33,12 +57,16 @@ export function parseHeader(buf) {
 }
 
 export class RendererStream {
-  constructor(url, canvas, onFrame) {
+  constructor(url, canvas, onFrame, { decoder } = {}) {
     this.url = url;
+    this.decoder = chooseDecoder(decoder);
     this.canvas = canvas;
-    this.ctx = canvas.getContext('2d', { willReadFrequently: true });
+    // A VideoFrame is I420: drawing it converts to RGB, which a canvas kept in memory for reading
+    // (willReadFrequently) does on the main thread, 5 ms slower per 1280x720 frame in headless Chromium than the
+    // default canvas even with the code's 192x32 read back (docs/VR_CONSOLE.md).
+    this.ctx = canvas.getContext('2d', { willReadFrequently: this.decoder === 'bitmap' });
     this.onFrame = onFrame;
-    this.latest = null;  // the newest decoded ImageBitmap (WebXR draws it)
+    this.latest = null;  // the newest decoded frame, a VideoFrame or an ImageBitmap (WebXR draws it)
     this.latestHeader = null;
     this.frames = 0;
     this.decoded = 0;
@@ -83,8 +111,7 @@ export class RendererStream {
       if (!h) return;
       // A decode that never settles (seen in headless Chromium on a starved machine during a WebXR session) must
       // not freeze the view: past DECODE_TIMEOUT_MS the frame is given up and the newest one decoded instead.
-      const decoding = createImageBitmap(new Blob([new Uint8Array(buf, h.headerBytes)], { type: 'image/jpeg' }),
-                                         { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });  // no extra passes
+      const decoding = decodeJpeg(this.decoder, new Uint8Array(buf, h.headerBytes));
       this.stage = 'decode';
       let timer = null;
       const bitmap = await Promise.race([decoding, new Promise((resolve) => { timer = setTimeout(() => resolve(null), DECODE_TIMEOUT_MS); })]);
@@ -96,9 +123,9 @@ export class RendererStream {
       }
       const decodedMs = performance.timeOrigin + performance.now();
       this.stage = 'draw';
-      if (this.canvas.width !== bitmap.width || this.canvas.height !== bitmap.height) {
-        this.canvas.width = bitmap.width;
-        this.canvas.height = bitmap.height;
+      if (this.canvas.width !== widthOf(bitmap) || this.canvas.height !== heightOf(bitmap)) {
+        this.canvas.width = widthOf(bitmap);
+        this.canvas.height = heightOf(bitmap);
       }
       this.ctx.drawImage(bitmap, 0, 0);
       const code = readFrameCode(this.ctx.getImageData(0, 0, 192, 32));

@@ -258,6 +258,38 @@ TEST_F(ScenarioTest, PoorAndLostLinksAreSurvivedAndTheAircraftIsReEngaged) {
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
 }
 
+// The bus itself lossy for 4 s: 20 % of the domain's RTPS packets dropped as they arrive on loopback (iptables,
+// so root, as in CI). The streams are reliable with a 100 ms heartbeat (docs/DEPLOYMENT.md), so every loss is
+// repaired well inside the gateway's 0.3 s stale threshold: the loop rides it out (the aircraft in Offboard, the
+// gateway engaged, its link up), no setpoint carries a state older than the threshold, and once the rule is
+// gone the twin reaches the observer at full rate again.
+TEST_F(ScenarioTest, LossyBusIsRiddenOutWithNoStaleSetpointAndTheTwinBackAtFullRate) {
+  if (::geteuid() != 0) GTEST_SKIP() << "iptables needs root (CI runs as root)";
+  vdt::testing::RunResult r;
+  const auto summary = run_fault_scenario(
+      "    - {name: takeoff, kind: takeoff, altitude_m: 5, duration_s: 15}\n"
+      "    - {name: north, kind: velocity, velocity_ned_mps: [3, 0, 0], duration_s: 3}\n"
+      "    - {name: lossy-bus, kind: bus_loss, loss_ratio: 0.2, duration_s: 4}\n"
+      "    - {name: east, kind: velocity, velocity_ned_mps: [0, 3, 0], duration_s: 3}\n"
+      "    - {name: land, kind: land, duration_s: 25}\n",
+      r);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary.dump(2);
+  const auto& f = summary["faults"][0];
+  std::cout << "lossy bus: " << f.dump() << "\n";
+  EXPECT_EQ(f["fault"], "bus_loss");
+  ASSERT_FALSE(f["bus_packets_dropped"].is_null()) << f.dump(2);
+  EXPECT_GT(f["bus_packets_dropped"].get<int>(), 100) << "the rule really dropped the bus's packets" << f.dump(2);
+  EXPECT_EQ(f["aircraft_mode_changes"].get<int>(), 0) << f.dump(2);
+  EXPECT_EQ(f["gateway_link_down_reports"].get<int>(), 0) << f.dump(2);
+  EXPECT_LE(f["max_setpoint_twin_age_s"].get<double>(), 0.3) << f.dump(2);
+  EXPECT_NEAR(f["setpoint_rate_from_gateway_hz"].get<double>(), 30.0, 3.0) << f.dump(2);
+  EXPECT_GT(f["twin_rate_at_observer_hz"].get<double>(), 80.0) << "repaired, not lost" << f.dump(2);
+  ASSERT_FALSE(f["twin_full_rate_again_after_s"].is_null()) << f.dump(2);
+  EXPECT_LE(f["twin_full_rate_again_after_s"].get<double>(), 5.0) << f.dump(2);
+  EXPECT_EQ(summary["measured"]["engaged_windows"].get<int>(), 1) << "never left ENGAGED" << summary["measured"].dump(2);
+  expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
+}
+
 // The gateway's machine dies mid-flight (kill -9 of d2p-gateway): nobody tells the aircraft, so it must leave
 // Offboard on its own within COM_OF_LOSS_T of its last setpoint (and COM_OF_LOSS_T plus 0.5 s of the kill). A new
 // gateway started 2 s later must hear the aircraft and then leave it alone (no setpoint, no mode command) until
@@ -300,7 +332,7 @@ TEST_F(ScenarioTest, ShippedScenariosAreValid) {
     EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.out << r.err;
     ++checked;
   }
-  EXPECT_GE(checked, 5) << "square, twin-kill, twin-freeze, link-loss, gateway-crash";
+  EXPECT_GE(checked, 6) << "square, twin-kill, twin-freeze, link-loss, bus-loss, gateway-crash";
 }
 
 TEST_F(ScenarioTest, BadScenarioIsRejectedNamingTheKey) {

@@ -1,18 +1,49 @@
 #include "vdt/faults/packet_filter.hpp"
 
+#include <unistd.h>
+
 #include <condition_variable>
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 #include "vdt/faults/command.hpp"
 
 namespace vdt::faults {
 
+namespace {
+// Unique among the live rules of this process: the object's address; with the pid, among every process.
+std::string tag_for(const void* rule) {
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "vdt:%d:%p", static_cast<int>(::getpid()), rule);
+  return tag;
+}
+}  // namespace
+
 IptablesRule::IptablesRule(std::string netns, std::string chain, std::vector<std::string> match)
-    : netns_(std::move(netns)), chain_(std::move(chain)), match_(std::move(match)) {
+    : netns_(std::move(netns)), chain_(std::move(chain)), match_(std::move(match)), tag_(tag_for(this)) {
   must_run(command("-A"));
   description_ = command_line(command("-A"));
+}
+
+std::optional<std::uint64_t> IptablesRule::packets() const {
+  std::vector<std::string> c;
+  if (!netns_.empty()) c = {"ip", "netns", "exec", netns_};
+  c.insert(c.end(), {"iptables-save", "-c", "-t", "filter"});
+  const CommandResult r = run_command(c);
+  if (r.exit_code != 0) return std::nullopt;
+  // "[packets:bytes] -A INPUT ... --comment vdt:..."
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(tag_) == std::string::npos || line.empty() || line[0] != '[') continue;
+    try {
+      return std::stoull(line.substr(1, line.find(':') - 1));
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
 }
 
 IptablesRule::~IptablesRule() {
@@ -25,7 +56,7 @@ std::vector<std::string> IptablesRule::command(const std::string& action) const 
   if (!netns_.empty()) c = {"ip", "netns", "exec", netns_};
   c.insert(c.end(), {"iptables", "-w", "5", action, chain_});
   c.insert(c.end(), match_.begin(), match_.end());
-  c.insert(c.end(), {"-j", "DROP"});
+  c.insert(c.end(), {"-m", "comment", "--comment", tag_, "-j", "DROP"});
   return c;
 }
 

@@ -196,7 +196,7 @@ nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64
 
 nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& after, int64_t begin_ns, int64_t end_ns,
                                     const std::vector<LinkEvent>& link, const FaultBounds&,
-                                    std::vector<std::string>& failures) {
+                                    std::vector<std::string>& failures, const std::string& during) {
   const auto offboard = mav::encode_px4_custom_mode(mav::px4_mode::offboard);
   int left_offboard = 0, failsafes = 0, link_down = 0, disengaged = 0;
   for (const auto& m : after.aircraft_modes) left_offboard += m.wall_ns >= begin_ns && m.wall_ns <= end_ns && m.custom_mode != offboard;
@@ -229,9 +229,9 @@ nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& afte
     run = lost_at.count(t) ? run + 1 : 0;
     longest_run = std::max(longest_run, run);
   }
-  if (left_offboard > 0 || failsafes > 0) failures.push_back("the aircraft left Offboard on a degraded link");
-  if (link_down > 0) failures.push_back("the gateway reported the degraded link down");
-  if (disengaged > 0) failures.push_back("the gateway left ENGAGED on a degraded link");
+  if (left_offboard > 0 || failsafes > 0) failures.push_back("the aircraft left Offboard " + during);
+  if (link_down > 0) failures.push_back("the gateway reported its link to the aircraft down " + during);
+  if (disengaged > 0) failures.push_back("the gateway left ENGAGED " + during);
 
   nlohmann::json j;
   j["fault"] = "link_degrade";

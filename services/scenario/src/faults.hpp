@@ -57,8 +57,10 @@ nlohmann::json assess_gateway_kill(const RelayLog& log, int64_t killed_ns, int64
 
 // A poor but usable link (loss_ratio, delay_s): the loop must ride it out. Fails if the aircraft left
 // Offboard or the gateway saw the link down or left ENGAGED between `begin_ns` and `end_ns`.
+// `during` ends each failure's sentence ("on a degraded link", "while the bus was lossy").
 nlohmann::json assess_link_degraded(const RelayLog& before, const RelayLog& after, int64_t begin_ns, int64_t end_ns,
                                     const std::vector<LinkEvent>& link, const FaultBounds& b,
-                                    std::vector<std::string>& failures);
+                                    std::vector<std::string>& failures,
+                                    const std::string& during = "on a degraded link");
 
 }  // namespace vdt::scenario

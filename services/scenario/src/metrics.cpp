@@ -22,6 +22,29 @@ void Metrics::add_window(int64_t begin_ns, int64_t end_ns) {
   std::lock_guard lock(mutex_);
   if (end_ns > begin_ns) windows_.emplace_back(begin_ns, end_ns);
 }
+Metrics::Delivered Metrics::delivered(int64_t begin_ns, int64_t end_ns) const {
+  std::lock_guard lock(mutex_);
+  Delivered d;
+  std::vector<int64_t> stamps;
+  for (const auto& s : twin_)
+    if (s.stamp_ns >= begin_ns && s.stamp_ns <= end_ns) stamps.push_back(s.stamp_ns);
+  std::sort(stamps.begin(), stamps.end());  // arrival order may differ from stamp order after a repair
+  d.twin_samples = stamps.size();
+  int64_t previous = begin_ns, longest = 0;
+  for (int64_t t : stamps) {
+    longest = std::max(longest, t - previous);
+    previous = t;
+  }
+  longest = std::max(longest, end_ns - previous);
+  d.longest_twin_gap_s = static_cast<double>(longest) * 1e-9;
+  for (const auto& sp : setpoints_) {
+    if (sp.stamp_ns < begin_ns || sp.stamp_ns > end_ns) continue;
+    ++d.setpoints;
+    d.max_setpoint_age_s = std::max(d.max_setpoint_age_s, static_cast<double>(sp.stamp_ns - sp.twin_stamp_ns) * 1e-9);
+  }
+  return d;
+}
+
 bool Metrics::in_window(int64_t t) const {
   return std::any_of(windows_.begin(), windows_.end(), [t](const auto& w) { return t >= w.first && t <= w.second; });
 }

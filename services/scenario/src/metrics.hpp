@@ -36,6 +36,17 @@ class Metrics {
   // linearly interpolated to each physical stamp; and the aircraft's response lag behind the twin.
   nlohmann::json summary() const;
 
+  // What the bus delivered between two instants (by stamp): the twin's samples and the longest stretch without
+  // one (the ends of the interval count), and the setpoints with their largest twin age (setpoint stamp - the
+  // twin stamp it was made from). A fault on the bus is judged by these.
+  struct Delivered {
+    std::size_t twin_samples = 0;
+    double longest_twin_gap_s = 0;
+    std::size_t setpoints = 0;
+    double max_setpoint_age_s = 0;
+  };
+  Delivered delivered(int64_t begin_ns, int64_t end_ns) const;
+
  private:
   mutable std::mutex mutex_;
   std::vector<StateSample> twin_, physical_;

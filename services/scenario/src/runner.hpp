@@ -84,6 +84,7 @@ class Runner {
   std::optional<GatewayRestart> restart_gateway(const std::string& step);
   void cut_link(const Step& st);
   void degrade_link(const Step& st);
+  void lose_on_bus(const Step& st);  // bus_fault_step.cpp
   void land_aircraft(const Step& st);
   bool pause(double seconds, const std::string& step);
 

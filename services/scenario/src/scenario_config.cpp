@@ -11,11 +11,11 @@ namespace {
 constexpr StepKind kAllKinds[] = {StepKind::Takeoff,     StepKind::Velocity,   StepKind::Hold,
                                   StepKind::Land,        StepKind::Engage,     StepKind::AircraftLand,
                                   StepKind::KillTwin,    StepKind::KillGateway, StepKind::LinkOutage,
-                                  StepKind::LinkDegrade, StepKind::FreezeTwin};
+                                  StepKind::LinkDegrade, StepKind::FreezeTwin,  StepKind::BusLoss};
 
 bool is_fault(StepKind k) {
   return k == StepKind::KillTwin || k == StepKind::KillGateway || k == StepKind::LinkOutage ||
-         k == StepKind::LinkDegrade || k == StepKind::FreezeTwin;
+         k == StepKind::LinkDegrade || k == StepKind::FreezeTwin || k == StepKind::BusLoss;
 }
 }  // namespace
 
@@ -32,6 +32,7 @@ std::string_view name(StepKind k) {
     case StepKind::LinkOutage: return "link_outage";
     case StepKind::LinkDegrade: return "link_degrade";
     case StepKind::FreezeTwin: return "freeze_twin";
+    case StepKind::BusLoss: return "bus_loss";
   }
   return "?";
 }
@@ -79,13 +80,14 @@ ScenarioConfig read_scenario(const config::Node& root) {
     Step st;
     const auto kind = e.get_choice("kind", {"takeoff", "velocity", "hold", "land", "engage", "aircraft_land",
                                             "kill_twin", "kill_gateway", "link_outage", "link_degrade",
-                                            "freeze_twin"});
+                                            "freeze_twin", "bus_loss"});
     for (StepKind k : kAllKinds)
       if (name(k) == kind) st.kind = k;
     if (c.fleet) {
       // Every twin lives in one flight-dynamics and every link in one gateway: a fleet's fault is one link.
-      if (st.kind == StepKind::KillTwin || st.kind == StepKind::KillGateway || st.kind == StepKind::FreezeTwin)
-        e.child("kind").fail(kind + " would hit every vehicle of the fleet (one process for all): use link_outage "
+      if (st.kind == StepKind::KillTwin || st.kind == StepKind::KillGateway || st.kind == StepKind::FreezeTwin ||
+          st.kind == StepKind::BusLoss)
+        e.child("kind").fail(kind + " would hit every vehicle of the fleet (one process, one bus for all): use link_outage "
                                     "or link_degrade with vehicle: N");
       if (st.kind == StepKind::AircraftLand) e.child("kind").fail("aircraft_land is not supported in a fleet");
       if (e.has("vehicle")) {
@@ -117,6 +119,7 @@ ScenarioConfig read_scenario(const config::Node& root) {
       st.jitter_s = e.get_in("jitter_s", 0.0, 2.0, 0.0);
     }
     if (st.kind == StepKind::KillGateway) st.restart = e.get<bool>("restart", false);
+    if (st.kind == StepKind::BusLoss) st.loss_ratio = e.get_in("loss_ratio", 0.01, 0.9);
     if (st.kind == StepKind::Velocity) {
       auto v = e.get<std::vector<double>>("velocity_ned_mps");
       if (v.size() != 3) e.child("velocity_ned_mps").fail("expected [north, east, down]");

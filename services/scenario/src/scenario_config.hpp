@@ -14,7 +14,8 @@ namespace vdt::scenario {
 // Operator steps (Takeoff .. Land) go to the twin; Engage and AircraftLand go to the gateway; KillTwin,
 // KillGateway, LinkOutage and LinkDegrade are the faults a test team injects (docs/SCENARIO.md, "Faults").
 enum class StepKind {
-  Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, KillGateway, LinkOutage, LinkDegrade, FreezeTwin
+  Takeoff, Velocity, Hold, Land, Engage, AircraftLand, KillTwin, KillGateway, LinkOutage, LinkDegrade, FreezeTwin,
+  BusLoss
 };
 
 struct Step {
@@ -22,7 +23,8 @@ struct Step {
   StepKind kind = StepKind::Hold;
   double velocity_ned_mps[3] = {0, 0, 0};  // Velocity
   double altitude_m = 0;                   // Takeoff: height above the take-off point
-  double loss_ratio = 0;                   // LinkDegrade: share of datagrams lost, each way
+  double loss_ratio = 0;                   // LinkDegrade: share of datagrams lost, each way; BusLoss: of the
+                                           // bus's packets, dropped as they arrive
   std::optional<double> burst_length;      // LinkDegrade: mean run of consecutive losses; none: independent
   double delay_s = 0;                      // LinkDegrade: added to every datagram, each way
   double jitter_s = 0;                     // LinkDegrade: plus 0..jitter_s per datagram (reorders them)

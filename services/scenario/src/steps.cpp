@@ -304,6 +304,7 @@ void Runner::fly(bus::Writer<msg::OperatorCommand>& commands) {
         freeze_twin(st);
         break;
       case StepKind::LinkDegrade: degrade_link(st); break;
+      case StepKind::BusLoss: lose_on_bus(st); break;
       default: run_operator_step(commands, st); break;
     }
     if (!all_alive() || ctx_.stop().stop_requested()) return;

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -12,7 +14,8 @@
 namespace vdt::faults {
 
 // One iptables rule, appended to `chain` (INPUT or OUTPUT) of the filter table in `netns` ("" = this
-// namespace, for use inside a host by hand).
+// namespace, for use inside a host by hand). It carries a comment of its own (vdt:<pid>:<n>), so that its
+// counters can be read back and it is deleted exactly, whatever other rules share the chain.
 class IptablesRule {
  public:
   IptablesRule(std::string netns, std::string chain, std::vector<std::string> match);
@@ -20,11 +23,14 @@ class IptablesRule {
   IptablesRule(const IptablesRule&) = delete;
   IptablesRule& operator=(const IptablesRule&) = delete;
   const std::string& description() const { return description_; }
+  // The packets it has dropped so far (iptables-save -c), or nothing if the counters cannot be read.
+  std::optional<std::uint64_t> packets() const;
 
  private:
   std::vector<std::string> command(const std::string& action) const;
   std::string netns_, chain_;
   std::vector<std::string> match_;
+  std::string tag_;
   std::string description_;
 };
 

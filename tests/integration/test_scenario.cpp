@@ -287,6 +287,15 @@ TEST_F(ScenarioTest, LossyBusIsRiddenOutWithNoStaleSetpointAndTheTwinBackAtFullR
   ASSERT_FALSE(f["twin_full_rate_again_after_s"].is_null()) << f.dump(2);
   EXPECT_LE(f["twin_full_rate_again_after_s"].get<double>(), 5.0) << f.dump(2);
   EXPECT_EQ(summary["measured"]["engaged_windows"].get<int>(), 1) << "never left ENGAGED" << summary["measured"].dump(2);
+  // What the recorder kept, from its own summary in the MCAP: every sample it received written, none refused
+  // for lack of room, a clean stop; a loss the writers' keep-last history could no longer repair is counted.
+  const auto& kept = summary["recorder"];
+  ASSERT_TRUE(kept.is_object()) << summary.dump(2);
+  std::cout << "recorder kept: " << kept.dump() << "\n";
+  EXPECT_TRUE(kept["clean_stop"].get<bool>());
+  EXPECT_EQ(kept["total_overflow"].get<int>(), 0) << kept.dump(2);
+  EXPECT_GT(kept["topics"]["vdt/twin/vehicle_state"]["written"].get<int>(), 2000) << kept.dump(2);
+  EXPECT_GT(kept["topics"]["vdt/d2p/control_setpoint"]["written"].get<int>(), 500) << kept.dump(2);
   expect_stopped_cleanly(r.out, {"recorder", "d2p-gateway", "flight-dynamics", "aerodb-service", "vehicle-sim"});
 }
 

@@ -11,6 +11,31 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
+// What the recorder kept, from the summary metadata it wrote into its MCAP (as `vdt report` gives it): samples
+// written, lost (gaps in the writers' sequence numbers) and overflowed, in all and for the loop's streams, and
+// whether it stopped cleanly. Null when the report cannot be read.
+nlohmann::json recorder_kept(const fs::path& report_summary) {
+  std::ifstream in(report_summary);
+  const auto r = nlohmann::json::parse(in, nullptr, false);
+  if (!r.is_object() || !r.contains("metadata") || !r["metadata"].contains("vdt.recorder.summary")) return nullptr;
+  const auto& m = r["metadata"]["vdt.recorder.summary"];
+  const auto count = [&m](const std::string& key) -> nlohmann::json {
+    if (!m.contains(key) || !m[key].is_string()) return nullptr;
+    try {
+      return std::stoll(m[key].get<std::string>());
+    } catch (const std::exception&) {
+      return nullptr;
+    }
+  };
+  nlohmann::json k;
+  k["clean_stop"] = r.value("clean_stop", false);
+  for (const char* what : {"written", "lost", "overflow", "rejected"}) k[std::string("total_") + what] = count(std::string("total.") + what);
+  for (const char* topic : {"vdt/twin/vehicle_state", "vdt/physical/vehicle_state", "vdt/d2p/control_setpoint"})
+    k["topics"][topic] = {{"written", count(std::string("topic.") + topic + ".written")},
+                          {"lost", count(std::string("topic.") + topic + ".lost")}};
+  return k;
+}
+
 }  // namespace
 
 void Runner::write_report(const nlohmann::json& measured) {
@@ -42,6 +67,7 @@ void Runner::write_report(const nlohmann::json& measured) {
     const auto rc = report.running() ? std::nullopt : report.exit_code();
     if (rc != 0) failures_.push_back("vdt report failed (log " + (run_dir_ / "vdt-report.log").string() + ")");
     j["plots"] = (run_dir_ / "report").string();
+    j["recorder"] = rc == 0 ? recorder_kept(run_dir_ / "report" / "summary.json") : nlohmann::json();
   }
   j["failures"] = failures_;
   j["passed"] = failures_.empty();
@@ -65,7 +91,16 @@ void Runner::write_report(const nlohmann::json& measured) {
      << "| aircraft response lag behind the twin (best velocity alignment) | "
      << shown(m["aircraft_response_lag_s"], 2) << " s, velocity error RMS there "
      << shown(m["sync_velocity_error_at_lag_mps"], 2) << " m/s |\n"
-     << "| aligned samples | " << shown(m["sync_samples"]) << " |\n\n";
+     << "| aligned samples | " << shown(m["sync_samples"]) << " |\n";
+  if (j.contains("recorder") && j["recorder"].is_object()) {
+    const auto& k = j["recorder"];
+    md << "| recorder: written / lost / overflow (all topics) | " << shown(k["total_written"]) << " / "
+       << shown(k["total_lost"]) << " / " << shown(k["total_overflow"]) << (k["clean_stop"].get<bool>() ? ", clean stop" : ", NOT a clean stop")
+       << " |\n";
+    for (const auto& [topic, c] : k["topics"].items())
+      md << "| recorder: " << topic << " written / lost | " << shown(c["written"]) << " / " << shown(c["lost"]) << " |\n";
+  }
+  md << "\n";
   for (const auto& f : faults_) {
     md << "## Fault `" << f["step"].get<std::string>() << "` (" << f["fault"].get<std::string>() << ")\n\n"
        << "| measure | value |\n|---|---|\n";

@@ -6,7 +6,7 @@
 //
 // Decoder: WebCodecs' ImageDecoder where the page has it (a secure context: localhost, or HTTPS), else
 // createImageBitmap of a Blob. ImageDecoder reads the bytes where they are; a Blob is first registered with the
-// browser process and read back, which in headless Chromium on llvmpipe made createImageBitmap 1.6-1.9x slower
+// browser process and read back, which in headless Chromium made createImageBitmap (and its draw) 1.2-1.8x slower
 // for a 1280x720 frame (docs/VR_CONSOLE.md). `?decoder=bitmap` in the page URL forces the fallback.
 import { readFrameCode } from './frame_code.mjs';
 

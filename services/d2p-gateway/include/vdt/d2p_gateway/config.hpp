@@ -29,7 +29,7 @@ struct GatewayConfig {
   d2p::DisengageAction disengage_action = d2p::DisengageAction::hold;  // at shutdown while engaged
   std::string twin_service = "flight-dynamics";
   double link_status_rate_hz = 2.0;
-  int realtime_priority = 0;  // the setpoint stream's thread at SCHED_FIFO (vdt/app/realtime.hpp); 0: default policy
+  int realtime_priority = 0;  // stream, receive and twin hand-over threads at SCHED_FIFO (vdt/app/realtime.hpp); 0: no
   bool allow_remote = false;
   std::optional<std::filesystem::path> signing_key_file;  // every vehicle's, unless it has its own:
   std::map<std::string, std::filesystem::path> vehicle_key_files;  // vehicles[].signing.key_file by vehicle_id

@@ -76,6 +76,28 @@ RandomLoss::RandomLoss(const std::string& netns, double probability, const std::
     : in_(netns, "INPUT", random_match("-i", interface, probability)),
       out_(netns, "OUTPUT", random_match("-o", interface, probability)) {}
 
+std::pair<int, int> DomainLoss::rtps_ports(int domain) {
+  const int base = 7400 + 250 * domain;
+  return {base, base + 249};
+}
+
+namespace {
+std::vector<std::string> domain_match(int domain, double p, const std::string& interface) {
+  if (domain < 0 || DomainLoss::rtps_ports(domain).second > 65535)
+    throw FaultError("domain " + std::to_string(domain) + " has no RTPS ports below 65536");
+  auto random = random_match("-i", interface, p);  // -i IF -m statistic ...
+  const auto [first, last] = DomainLoss::rtps_ports(domain);
+  std::vector<std::string> m{random[0], random[1], "-p", "udp", "--dport", std::to_string(first) + ":" + std::to_string(last),
+                             // The IP header's length from its first byte, then the 8-byte UDP header: the payload.
+                             "-m", "u32", "--u32", "0>>22&0x3C@8=0x52545053"};
+  m.insert(m.end(), random.begin() + 2, random.end());
+  return m;
+}
+}  // namespace
+
+DomainLoss::DomainLoss(const std::string& netns, int domain, double probability, const std::string& interface)
+    : rule_(netns, "INPUT", domain_match(domain, probability, interface)) {}
+
 BurstLoss::BurstLoss(std::string netns, std::chrono::milliseconds burst, std::chrono::milliseconds period,
                      std::string interface) {
   if (burst <= std::chrono::milliseconds(0) || period <= burst)

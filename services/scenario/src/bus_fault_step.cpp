@@ -1,7 +1,7 @@
 // bus_loss: the bus itself made lossy for duration_s. Every DDS packet of the scenario's domain that arrives
-// on this host's loopback is dropped with probability loss_ratio (iptables' statistic match on INPUT, limited to
-// RTPS packets on the domain's ports, so the MAVLink link and every other domain are untouched; libs/faults
-// removes the rule when the step ends, also on a failure). The twin, the gateway, the recorder and the scenario's own
+// on this host's loopback is dropped with probability loss_ratio (libs/faults DomainLoss: iptables on INPUT,
+// RTPS packets on the domain's ports only, so the MAVLink link and every other domain are untouched; removed
+// when the step ends, also on a failure; `vdt fault bus-loss` is the same by hand). The twin, the gateway, the recorder and the scenario's own
 // observer all lose samples at once, as a poor switch between ground machines would make them.
 //
 // Judged from outside the faulty part: the reliable streams must repair the losses well inside the gateway's
@@ -10,7 +10,6 @@
 // rule is gone the twin's states reach the observer at their full rate again. The figures say what the
 // operator saw (twin rate and longest gap at the observer, setpoints on the bus) and what reached the aircraft.
 #include <cstdint>
-#include <cstdio>
 #include <optional>
 
 #include "runner.hpp"
@@ -24,41 +23,16 @@ namespace {
 constexpr double kRecoveryWindowS = 1.0;   // after the rule is gone: the twin's rate over this long
 constexpr double kRecoveryTimeoutS = 5.0;  // must be back within this
 constexpr double kFullRateShare = 0.9;     // of the twin's 100 Hz
-
-// The first four bytes of the UDP payload are "RTPS" (the IP header's length read from its first byte, then
-// the 8-byte UDP header): a MAVLink datagram that happens to use a port in the range is never touched.
-constexpr const char* kRtpsMagic = "0>>22&0x3C@8=0x52545053";
-
-// RTPS puts a domain's ports at 7400 + 250 * domain (PB + DG * domain), and a participant's at offsets below
-// 250 from there (discovery and user traffic, multicast and unicast).
-struct PortRange {
-  int first, last;
-};
-PortRange rtps_ports(int domain) {
-  const int base = 7400 + 250 * domain;
-  return {base, base + 249};
-}
-
 }  // namespace
 
 void Runner::lose_on_bus(const Step& st) {
   const int domain = ctx_.bus().domain_id();
-  const PortRange ports = rtps_ports(domain);
-  if (ports.last > 65535) {
-    failures_.push_back("step " + st.name + ": domain " + std::to_string(domain) + " has no RTPS ports below 65536");
-    return;
-  }
-  char probability[32];
-  std::snprintf(probability, sizeof probability, "%.4f", st.loss_ratio);
   const RelayLog before = relay_->log();
   int64_t begin = 0, end = 0;
   bool ok = false;
   std::optional<std::uint64_t> dropped;
   try {
-    const faults::IptablesRule loss(
-        "", "INPUT",
-        {"-i", "lo", "-p", "udp", "--dport", std::to_string(ports.first) + ":" + std::to_string(ports.last), "-m",
-         "u32", "--u32", kRtpsMagic, "-m", "statistic", "--mode", "random", "--probability", probability});
+    const faults::DomainLoss loss("", domain, st.loss_ratio);
     begin = wall_clock_ns();
     say("bus lossy for " + number(st.duration_s) + " s: " + number(st.loss_ratio * 100.0) + " % of domain " +
         std::to_string(domain) + "'s packets dropped on arrival (" + loss.description() + ")");
@@ -100,7 +74,8 @@ void Runner::lose_on_bus(const Step& st) {
   j["fault"] = "bus_loss";
   j["step"] = st.name;
   j["loss_ratio"] = st.loss_ratio;
-  j["rtps_ports"] = std::to_string(ports.first) + ".." + std::to_string(ports.last);
+  const auto [first_port, last_port] = faults::DomainLoss::rtps_ports(domain);
+  j["rtps_ports"] = std::to_string(first_port) + ".." + std::to_string(last_port);
   j["bus_packets_dropped"] = dropped ? nlohmann::json(*dropped) : nlohmann::json();
   j["twin_rate_at_observer_hz"] = window_s > 0 ? static_cast<double>(d.twin_samples) / window_s : 0.0;
   j["longest_twin_gap_at_observer_s"] = d.longest_twin_gap_s;

@@ -2,6 +2,8 @@
 //   vdt fault partition --netns NS [--duration S]         every packet on NS's site interface dropped, then healed
 //   vdt fault loss --netns NS --probability P [--duration S]   random loss in and out (iptables statistic)
 //   vdt fault burst --netns NS --burst-ms B --period-ms T [--duration S]   everything dropped B ms every T ms
+//   vdt fault bus-loss [--netns NS] --probability P [--duration S]   random loss of this domain's RTPS packets
+//                                                       arriving on loopback (the services of one host)
 //   vdt fault freeze --pid PID [--duration S]            SIGSTOP, then SIGCONT
 //   vdt fault kill --pid PID [--signal N]                a crash (SIGKILL by default): the launcher restarts it
 //   vdt fault clock --control-file F --offset S [--duration S]   a clock jump on a process started under
@@ -35,6 +37,7 @@ struct FaultOptions {
   std::string netns, interface = "eth0", control_file;
   double duration_s = 10, probability = 0.2, recovery_timeout_s = 60;
   int burst_ms = 500, period_ms = 2000, pid = 0, signal = SIGKILL, offset_s = 0;
+  int domain = 0;  // bus-loss: the bus's domain (--domain, VDT_DOMAIN_ID or 0), set when it runs
   bool watch = true, json = false, this_host = false;
 };
 
@@ -79,6 +82,14 @@ void apply(const FaultOptions& o, app::StopSignal& stop, const std::function<voi
   } else if (o.kind == "loss") {
     faults::RandomLoss l(o.netns, o.probability, o.interface);
     wait();
+  } else if (o.kind == "bus-loss") {
+    faults::DomainLoss l(o.netns, o.domain, o.probability);
+    wait();
+    if (!o.json) {
+      const auto n = l.packets();
+      std::cout << "  " << (n ? std::to_string(*n) : std::string("?")) << " RTPS packets of domain " << o.domain
+                << " dropped\n";
+    }
   } else if (o.kind == "burst") {
     faults::BurstLoss b(o.netns, std::chrono::milliseconds(o.burst_ms), std::chrono::milliseconds(o.period_ms), o.interface);
     wait();
@@ -105,7 +116,8 @@ void apply(const FaultOptions& o, app::StopSignal& stop, const std::function<voi
 
 int measure(const FaultOptions& o, Shared& shared, HealthWatch& watch);
 
-int run_fault(const FaultOptions& o, Shared& shared) {
+int run_fault(FaultOptions o, Shared& shared) {
+  if (o.kind == "bus-loss") o.domain = bus::resolve_domain_id(shared.bus.domain, std::nullopt);
   const bool network = o.kind == "partition" || o.kind == "loss" || o.kind == "burst";
   if (network && o.netns.empty() && !o.this_host)
     throw std::invalid_argument("vdt fault " + o.kind + ": give --netns NS, or --this-host to cut this machine");
@@ -177,7 +189,7 @@ int measure(const FaultOptions& o, Shared& shared, HealthWatch& watch) {
 }  // namespace
 
 void register_fault(CLI::App& root, Shared& shared) {
-  auto* cmd = root.add_subcommand("fault", "inject a fault on the bus (partition, loss, burst, freeze, kill, clock) "
+  auto* cmd = root.add_subcommand("fault", "inject a fault on the bus (partition, loss, bus-loss, burst, freeze, kill, clock) "
                                            "and measure the recovery");
   cmd->require_subcommand(1);
   auto o = std::make_shared<FaultOptions>();
@@ -207,6 +219,11 @@ void register_fault(CLI::App& root, Shared& shared) {
   net(loss);
   loss->add_option("--probability", o->probability, "per packet, in and out")->check(CLI::Range(0.0001, 1.0))->capture_default_str();
   common(loss, true);
+  auto* bus_loss = cmd->add_subcommand("bus-loss", "random loss of this domain's RTPS packets arriving on loopback "
+                                                    "(iptables statistic; the services of one host, or of --netns)");
+  bus_loss->add_option("--netns", o->netns, "network namespace of the host (default: this one)");
+  bus_loss->add_option("--probability", o->probability, "per arriving packet")->check(CLI::Range(0.0001, 1.0))->capture_default_str();
+  common(bus_loss, true);
   auto* burst = cmd->add_subcommand("burst", "drop everything for --burst-ms every --period-ms");
   net(burst);
   burst->add_option("--burst-ms", o->burst_ms)->check(CLI::Range(1, 600000))->capture_default_str();

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace vdt::faults {
@@ -51,6 +52,21 @@ class RandomLoss {
 
  private:
   IptablesRule in_, out_;
+};
+
+// Drops each arriving RTPS packet of one DDS domain with probability p: matched on the domain's 250 ports (7400 +
+// 250 * domain) and on the "RTPS" magic at the start of the UDP payload, so nothing else sent to those ports
+// (a MAVLink datagram on an ephemeral port in the range) and no other domain is touched. On `interface`'s INPUT
+// ("lo": the services of one host talking to each other) in `netns`.
+class DomainLoss {
+ public:
+  DomainLoss(const std::string& netns, int domain, double probability, const std::string& interface = "lo");
+  const std::string& description() const { return rule_.description(); }
+  std::optional<std::uint64_t> packets() const { return rule_.packets(); }
+  static std::pair<int, int> rtps_ports(int domain);  // first, last
+
+ private:
+  IptablesRule rule_;
 };
 
 // Drops everything for `burst` once every `period` (the first burst starts at once).

@@ -24,8 +24,9 @@
 //                                 [--designs bus,timer,twin_arrival]   (bus, the baseline, is always one)
 //                                 [--breakdown]   (also subscribes to vdt/d2p/control_setpoint: twin stamp ->
 //                                                  the gateway making the setpoint, from its stamp_ns)
-//                                 [--realtime-priority P]   (SCHED_FIFO P for the gateway's setpoint stream,
-//                                                  as config/d2p-gateway.yaml ships, and for this program's twin
+//                                 [--realtime-priority P]   (SCHED_FIFO P for the gateway's stream, receive
+//                                                  and twin hand-over threads, as config/d2p-gateway.yaml ships,
+//                                                  for the bus probe's listener, and for this program's twin
 //                                                  publisher and aircraft, as flight-dynamics and PX4 run;
 //                                                  0, the default, keeps every thread on the default policy)
 #include <poll.h>
@@ -119,8 +120,7 @@ int run_bus_probe(const fs::path& dir, int domain, int priority) {
   std::atomic<std::uint64_t> received{0};
   bus::Reader<msg::VehicleState> reader(p, bus::topics::twin_state, [&](const msg::VehicleState& s, const bus::SampleMeta& meta) {
     const std::int64_t at = wall_ns();
-    thread_local const bool realtime_asked = (vdt::app::enter_realtime(priority), true);
-    (void)realtime_asked;
+    vdt::app::enter_realtime_once(priority);
     if (!meta.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
     const long i = vehicle_index(s.vehicle_id().c_str());
     if (i < 0) return;

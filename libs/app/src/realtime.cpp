@@ -16,6 +16,11 @@ std::string enter_realtime(int priority) {
   return "SCHED_FIFO " + std::to_string(priority);
 }
 
+void enter_realtime_once(int priority) {
+  thread_local const bool asked = (enter_realtime(priority), true);
+  (void)asked;
+}
+
 bool is_realtime(const std::string& scheduling) { return scheduling.rfind("SCHED_FIFO", 0) == 0; }
 
 }  // namespace vdt::app

@@ -157,8 +157,7 @@ struct Gateway::Impl {
       // Fast DDS 2.9 has no setting for its receive threads' policy (2.10's ThreadSettings), so the thread that
       // hands twin samples over asks for the stream's policy itself, once: a due sample then reaches the stream
       // thread without waiting for a CFS slot on a busy core.
-      thread_local const bool realtime_asked = (app::enter_realtime(config.realtime_priority), true);
-      (void)realtime_asked;
+      app::enter_realtime_once(config.realtime_priority);
       if (!m.valid_data || s.source() != msg::STATE_SOURCE_TWIN) return;
       const auto it = index.find(std::string(s.vehicle_id().c_str()));
       if (it == index.end()) return;
@@ -429,15 +428,12 @@ void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
   Impl& im = *impl_;
   // This thread sends every setpoint (on the due twin sample's hand-over, or on its tick): at SCHED_FIFO the
   // hand-over wakes it at once, whatever else shares the cores.
-  if (const std::string scheduling = app::enter_realtime(im.config.realtime_priority);
-      im.config.realtime_priority > 0 && !app::is_realtime(scheduling)) {
-    im.hooks.log("setpoint stream: " + scheduling);
+  const std::string scheduling = app::enter_realtime(im.config.realtime_priority);
+  im.hooks.log("setpoint stream: " + scheduling);
+  if (im.config.realtime_priority > 0 && !app::is_realtime(scheduling))
     im.hooks.event(d2p::EventSeverity::warning, "d2p.not_realtime",
                    "realtime_priority " + std::to_string(im.config.realtime_priority) +
                        " was refused; the setpoint stream runs on the default policy", "");
-  } else {
-    im.hooks.log("setpoint stream: " + scheduling);
-  }
   // The aircraft's telemetry shares the channels' locks with the stream: on the default policy, a receive
   // thread preempted while holding one would make the real-time stream wait for it.
   std::jthread receiver([&im](std::stop_token s) {

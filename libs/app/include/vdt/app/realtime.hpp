@@ -12,6 +12,10 @@ namespace vdt::app {
 // thread runs under: "SCHED_FIFO 20", "SCHED_OTHER", or "SCHED_OTHER (SCHED_FIFO 20 refused: <reason>)".
 std::string enter_realtime(int priority);
 
+// The same, asked at most once per thread: for a callback that runs on a thread the program does not own (a
+// DDS listener's), where the first call is the only place to ask.
+void enter_realtime_once(int priority);
+
 // True if `scheduling` (as enter_realtime returned it) is the real-time policy asked for.
 bool is_realtime(const std::string& scheduling);
 

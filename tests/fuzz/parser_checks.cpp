@@ -84,9 +84,14 @@ std::optional<std::string> check_mcap_recover(Bytes input) {
   const auto in = scratch("cut"), out = scratch("recovered");
   write_file(in, input);
   std::filesystem::remove(out);
+  // Chunks of 64 KiB in the recovered copy, not the default 1 MiB: the writer reserves a chunk's buffer up
+  // front, and under ASan allocating, poisoning and quarantining 1 MiB per input took half of each run.
+  mcap::RecoverOptions options;
+  options.writer.emplace();
+  options.writer->chunk_size = 64 * 1024;
   mcap::RecoveryReport report;
   try {
-    report = mcap::recover(in.string(), out.string());
+    report = mcap::recover(in.string(), out.string(), options);
   } catch (const mcap::McapError&) {
     return std::nullopt;  // not an MCAP file at all (no magic): refused, nothing written
   } catch (const std::exception& e) {

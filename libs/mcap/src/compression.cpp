@@ -179,49 +179,51 @@ Bytes ChunkDecompressor::decompress_prefix(std::string_view compression, std::sp
   Bytes out;
   const auto kind = parse_compression(compression);
   if (!kind) return out;
-  if (*kind == Compression::kNone) max_size = std::min<std::uint64_t>(max_size, in.size());
+  if (*kind == Compression::kNone) {
+    out.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(std::min<std::uint64_t>(max_size, in.size())));
+    return out;
+  }
   if (*kind == Compression::kLz4) max_size = std::min<std::uint64_t>(max_size, max_lz4_output(in.size()));
   if (*kind == Compression::kZstd) {
     const unsigned long long frame = ZSTD_getFrameContentSize(in.data(), in.size());
     if (frame == ZSTD_CONTENTSIZE_ERROR) return out;
     if (frame != ZSTD_CONTENTSIZE_UNKNOWN) max_size = std::min<std::uint64_t>(max_size, frame);
   }
-  out.resize(static_cast<std::size_t>(max_size));
+  // The payload is damaged, so neither the chunk's claimed size nor the codec's worst case says what will
+  // decode: the buffer grows with what is produced (a 1 kB chunk claiming 2 GB allocated and cleared 2 GB, and
+  // every LZ4 chunk 255 times its size, before a byte was decoded).
   std::size_t produced = 0;
-  switch (*kind) {
-    case Compression::kNone:
-      produced = std::min<std::size_t>(in.size(), out.size());
-      if (produced > 0) std::memcpy(out.data(), in.data(), produced);
-      break;
-    case Compression::kZstd: {
-      ZSTD_DCtx* d = ctx_->z();
-      ZSTD_DCtx_reset(d, ZSTD_reset_session_only);
-      ZSTD_inBuffer src{in.data(), in.size(), 0};
-      ZSTD_outBuffer dst{out.data(), out.size(), 0};
-      while (src.pos < src.size && dst.pos < dst.size) {
-        const std::size_t before_in = src.pos;
-        const std::size_t before_out = dst.pos;
-        const std::size_t r = ZSTD_decompressStream(d, &dst, &src);
-        if (ZSTD_isError(r) || r == 0 || (src.pos == before_in && dst.pos == before_out)) break;
-      }
+  const auto make_room = [&] {
+    if (produced < out.size()) return true;
+    if (out.size() >= max_size) return false;
+    const std::uint64_t grown = std::max<std::uint64_t>(64 * 1024, 2 * static_cast<std::uint64_t>(out.size()));
+    out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(grown, max_size)));
+    return true;
+  };
+  if (*kind == Compression::kZstd) {
+    ZSTD_DCtx* d = ctx_->z();
+    ZSTD_DCtx_reset(d, ZSTD_reset_session_only);
+    ZSTD_inBuffer src{in.data(), in.size(), 0};
+    while (src.pos < src.size && make_room()) {
+      ZSTD_outBuffer dst{out.data(), out.size(), produced};
+      const std::size_t before_in = src.pos;
+      const std::size_t r = ZSTD_decompressStream(d, &dst, &src);
+      const bool progressed = src.pos != before_in || dst.pos != produced;
       produced = dst.pos;
-      break;
+      if (ZSTD_isError(r) || r == 0 || !progressed) break;
     }
-    case Compression::kLz4: {
-      LZ4F_dctx* d = ctx_->l();
-      if (d == nullptr) break;
-      std::size_t src_done = 0;
-      while (src_done < in.size() && produced < out.size()) {
-        std::size_t dst_size = out.size() - produced;
-        std::size_t src_size = in.size() - src_done;
-        const std::size_t hint =
-            LZ4F_decompress(d, out.data() + produced, &dst_size, in.data() + src_done, &src_size, nullptr);
-        if (LZ4F_isError(hint)) break;
-        src_done += src_size;
-        produced += dst_size;
-        if (hint == 0 || (src_size == 0 && dst_size == 0)) break;
-      }
-      break;
+  } else {
+    LZ4F_dctx* d = ctx_->l();
+    std::size_t src_done = 0;
+    while (d != nullptr && src_done < in.size() && make_room()) {
+      std::size_t dst_size = out.size() - produced;
+      std::size_t src_size = in.size() - src_done;
+      const std::size_t hint =
+          LZ4F_decompress(d, out.data() + produced, &dst_size, in.data() + src_done, &src_size, nullptr);
+      if (LZ4F_isError(hint)) break;
+      src_done += src_size;
+      produced += dst_size;
+      if (hint == 0 || (src_size == 0 && dst_size == 0)) break;
     }
   }
   out.resize(produced);

@@ -2,6 +2,7 @@
 // SIGKILL loses only its open chunk; a chunk damaged in the middle of a file is dropped alone.
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -275,6 +276,27 @@ TEST(Recovery, RandomByteDamageIsEitherATypedErrorOrReadableNeverACrash) {
     }
   }
   EXPECT_GT(rejected, 100);  // the damage is noticed, not read through
+}
+
+// Found by the mcap_recover fuzzer's slowness: a damaged chunk is decoded as far as it goes to count the
+// messages lost, into a buffer that used to be sized by the chunk's claim (or 255 times an LZ4 payload) and
+// cleared before a byte was decoded. The reader's 1055-byte finding (a streamed zstd frame claiming 1.2 GB)
+// so took `vdt recover` 4.2 s and 1.7 GB of memory; the buffer now grows with what decodes.
+TEST(Recovery, ADamagedChunkClaimingGigabytesCostsWhatItsBytesDecodeTo) {
+  TempDir dir;
+  const std::string in =
+      std::string(VDT_SOURCE_DIR) + "/tests/unit/mcap/data/zstd-chunk-of-unstated-size-claiming-1.2GB.mcap";
+  rusage before{};
+  ::getrusage(RUSAGE_SELF, &before);
+  const RecoveryReport rep = recover(in, dir.file("out.mcap"));
+  rusage after{};
+  ::getrusage(RUSAGE_SELF, &after);
+  EXPECT_EQ(rep.chunks_dropped, 1u);
+  EXPECT_EQ(rep.chunks_kept, 0u);
+  EXPECT_NO_THROW(Reader(dir.file("out.mcap")).verify());
+  // ru_maxrss is the process's peak in KiB: it may not rise by anything near the claimed 1.2 GB.
+  EXPECT_LT(after.ru_maxrss, before.ru_maxrss + 256 * 1024) << "peak RSS " << before.ru_maxrss << " -> "
+                                                            << after.ru_maxrss << " KiB";
 }
 
 TEST(CrashSafety, SigkillLosesOnlyTheOpenChunk) {

@@ -6,6 +6,7 @@ vdt_add_library(vdt_mavlink_router
     src/endpoint.cpp
     src/router.cpp
     src/stats_text.cpp
+    src/udp_link.cpp
     src/udp_router.cpp
     src/udp_socket.cpp
   DEPS vdt::mavlink vdt::config)

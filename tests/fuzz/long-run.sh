@@ -40,7 +40,11 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   echo "== $t: $runs inputs"
   start=$(date +%s)
-  if ! ASAN_OPTIONS=detect_leaks=1 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 -rss_limit_mb=2048 \
+  # rss_limit 4096: libFuzzer purges the allocator every second once the peak RSS passes half the limit, and
+  # ASan's store of allocation stacks grows with every new stack (a recursive parser makes many): at 2048 the
+  # YAML target passed 1 GB after 0.5 M inputs and fell from 2 500 to 150 inputs/s. Stacks of 10 frames (the
+  # default is 30) keep that store smaller and still name the allocating code in a report.
+  if ! ASAN_OPTIONS=detect_leaks=1:malloc_context_size=10 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 -rss_limit_mb=4096 \
         -artifact_prefix="$build/fuzz/$t-crash-" -print_final_stats=1 "$corpus" "$seeds/$t" \
         2>"$build/fuzz/$t.log"; then
     echo "   FAILED: see $build/fuzz/$t.log"; status=1

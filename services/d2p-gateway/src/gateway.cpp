@@ -15,7 +15,7 @@
 #include "vdt/bus/writer.hpp"
 #include "vdt/mavlink/key_file.hpp"
 #include "vdt/mavlink_router/error.hpp"
-#include "vdt/mavlink_router/udp_socket.hpp"
+#include "vdt/mavlink_router/udp_link.hpp"
 
 namespace vdt::d2p_gateway {
 namespace {
@@ -38,6 +38,18 @@ struct EventRecord {
   std::string text;
 };
 
+// The aircraft's link: a client of its address. With allow_remote, a reply from another of the aircraft's
+// addresses on the same port is accepted too.
+mavlink_router::UdpLink aircraft_link(const VehicleEndpoint& e, const GatewayConfig& config) {
+  mavlink_router::EndpointConfig c;
+  c.name = e.vehicle_id;
+  c.mode = mavlink_router::EndpointMode::client;
+  c.address = e.aircraft;
+  c.allow_remote = config.allow_remote;
+  c.client_match_port_only = config.allow_remote;
+  return mavlink_router::UdpLink(std::move(c));
+}
+
 }  // namespace
 
 struct Gateway::Impl {
@@ -46,14 +58,15 @@ struct Gateway::Impl {
             const d2p::Instant& start)
         : endpoint(e),
           endpoint_text("udp:" + mavlink_router::to_string(e.aircraft)),
-          socket(config.allow_remote ? mavlink_router::Ipv4Address{0, 0} : mavlink_router::loopback(0)),
+          link(aircraft_link(e, config)),
           bridge(config.bridge_for(e), start,
                  key ? std::optional<mavlink::Signer>(mavlink::Signer(*key, 0)) : std::nullopt,
                  key ? std::optional<mavlink::SignatureVerifier>(mavlink::SignatureVerifier(*key)) : std::nullopt) {}
 
     VehicleEndpoint endpoint;
     std::string endpoint_text;
-    mavlink_router::UdpSocket socket;
+    // Sent on under `mutex` (stream and receive threads); received on by the receive thread alone.
+    mavlink_router::UdpLink link;
     std::mutex mutex;
     d2p::Bridge bridge;
     std::uint32_t physical_sequence = 0;
@@ -76,8 +89,8 @@ struct Gateway::Impl {
   struct Output final : d2p::BridgeOutput {
     Output(Impl& i, Channel& c) : impl(i), ch(c) {}
     void send(const mavlink::Frame& frame) override {
-      const auto r = ch.socket.send_to(frame.bytes(), ch.endpoint.aircraft);
-      if (r.status != mavlink_router::IoStatus::done) impl.send_failures.fetch_add(1, std::memory_order_relaxed);
+      if (ch.link.send(frame) != mavlink_router::SendOutcome::sent)
+        impl.send_failures.fetch_add(1, std::memory_order_relaxed);
     }
     void setpoint_sent(const d2p::Setpoint& sp, std::uint32_t sequence, const d2p::Instant& at) override {
       setpoints.push_back(control_setpoint(ch.endpoint.vehicle_id, sp, sequence, at.wall_ns));
@@ -355,7 +368,7 @@ struct Gateway::Impl {
 
   void receive_loop(std::stop_token stop) {
     std::vector<pollfd> fds;
-    for (auto& ch : channels) fds.push_back({ch->socket.fd(), POLLIN, 0});
+    for (auto& ch : channels) fds.push_back({ch->link.fd(), POLLIN, 0});
     std::vector<std::uint8_t> buffer(65536);
     while (!stop.stop_requested()) {
       for (auto& f : fds) f.revents = 0;
@@ -364,15 +377,11 @@ struct Gateway::Impl {
       for (std::size_t i = 0; i < fds.size(); ++i) {
         if ((fds[i].revents & POLLIN) == 0) continue;
         Channel& ch = *channels[i];
-        for (int burst = 0; burst < 64; ++burst) {
-          const auto r = ch.socket.receive(buffer);
-          if (r.status != mavlink_router::IoStatus::done) break;
-          // Only the aircraft's address counts: a stray sender must not feed telemetry or ACKs.
-          if (r.from != ch.endpoint.aircraft && !(config.allow_remote && r.from.port == ch.endpoint.aircraft.port)) continue;
-          with(ch, [&](d2p::Bridge& b, Output& out) {
-            b.on_datagram(std::span<const std::uint8_t>(buffer.data(), r.size), clock_now(), out);
-          });
-        }
+        // Only the aircraft's address counts (the link refuses anyone else): a stray sender must not feed
+        // telemetry or ACKs.
+        ch.link.drain(buffer, Steady::now(), [&](const mavlink_router::LinkDatagram& d) {
+          with(ch, [&](d2p::Bridge& b, Output& out) { b.on_datagram(d.bytes, clock_now(), out); });
+        });
       }
     }
   }
@@ -417,7 +426,7 @@ Gateway::Gateway(bus::Participant& participant, GatewayConfig config, GatewayHoo
 Gateway::~Gateway() = default;
 
 std::string Gateway::local_endpoint(std::size_t i) const {
-  return mavlink_router::to_string(impl_->channels.at(i)->socket.local_address());
+  return mavlink_router::to_string(impl_->channels.at(i)->link.local_address());
 }
 
 GatewayStats Gateway::stats() const {

@@ -22,7 +22,7 @@
 #include "vdt/mavlink/parser.hpp"
 #include "vdt/mavlink/sender.hpp"
 #include "vdt/mavlink_router/address.hpp"
-#include "vdt/mavlink_router/udp_socket.hpp"
+#include "vdt/mavlink_router/udp_link.hpp"
 
 namespace vdt::cli {
 namespace {
@@ -87,7 +87,12 @@ int provision(const SigningOptions& o, Shared& shared) {
   ml::Sender sender(static_cast<std::uint8_t>(o.own_sysid), static_cast<std::uint8_t>(o.own_compid));
   const ml::Frame frame = sender.encode(setup);
   setup.secret_key.fill(0);
-  mr::UdpSocket socket(to->is_loopback() ? mr::loopback(0) : mr::Ipv4Address{0, 0});
+  mr::EndpointConfig link_config;
+  link_config.name = "trusted link";
+  link_config.mode = mr::EndpointMode::client;
+  link_config.address = *to;
+  link_config.allow_remote = o.allow_remote;
+  mr::UdpLink link(link_config);  // hears only the aircraft's address
 
   ml::ParserConfig cfg;
   cfg.deliver_unknown = false;
@@ -99,16 +104,16 @@ int provision(const SigningOptions& o, Shared& shared) {
   std::string said;
   while (Clock::now() < deadline && !shared.stop.stop_requested()) {
     if (Clock::now() >= next_send) {  // resent each second: UDP may lose it, and provisioning twice is harmless
-      if (socket.send_to(frame.bytes(), *to).status == mr::IoStatus::done) ++sent;
+      if (link.send(frame) == mr::SendOutcome::sent) ++sent;
       next_send = Clock::now() + std::chrono::seconds(1);
     }
-    if (!socket.wait_readable(std::chrono::milliseconds(50))) continue;
+    if (!link.wait_readable(std::chrono::milliseconds(50))) continue;
     for (;;) {
-      const auto r = socket.receive(buffer);
-      if (r.status != mr::IoStatus::done) break;
-      if (r.from != *to) continue;
+      const mr::LinkReceive r = link.receive(buffer, Clock::now());
+      if (!r.taken) break;
+      if (r.status != mr::LinkReceive::Status::admitted) continue;
       bool done = false;
-      parser.feed_datagram(std::span<const std::uint8_t>(buffer.data(), r.size), [&](const ml::Frame& f) {
+      parser.feed_datagram(r.datagram.bytes, [&](const ml::Frame& f) {
         if (f.sysid() != o.sysid) return;
         if (auto t = ml::decode<ml::Statustext>(f)) said = std::string(t->text.data(), ::strnlen(t->text.data(), t->text.size()));
         // Proof: a frame signed with the new key (or, after --disable, an unsigned one after the answer).

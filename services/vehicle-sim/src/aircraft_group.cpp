@@ -11,10 +11,17 @@ namespace vdt::vehicle_sim {
 namespace mr = mavlink_router;
 using Clock = std::chrono::steady_clock;
 
-AircraftGroup::LinkIo::LinkIo(std::string link_name, const mr::Ipv4Address& bind, double peer_timeout_s)
-    : name(std::move(link_name)),
-      socket(bind),
-      peer(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(peer_timeout_s))) {}
+namespace {
+mr::UdpLink open_link(std::string name, const mr::Ipv4Address& bind, double peer_timeout_s) {
+  mr::EndpointConfig c;
+  c.name = std::move(name);
+  c.mode = mr::EndpointMode::server;
+  c.address = bind;
+  c.allow_remote = !bind.is_loopback();
+  c.peer_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(peer_timeout_s));
+  return mr::UdpLink(std::move(c));
+}
+}  // namespace
 
 AircraftGroup::AircraftGroup(std::vector<AircraftSpec> specs, bool shared_link, const vehicle::Kp2Parameters& params,
                              const control::ControlGains& gains, std::shared_ptr<const aero::AeroDb> aerodb,
@@ -34,9 +41,10 @@ AircraftGroup::AircraftGroup(std::vector<AircraftSpec> specs, bool shared_link, 
       if (shared_link && me > 0) {
         socket = aircraft_.front().socket_of_link.at(l);  // the first aircraft opened it
       } else {
-        sockets_.push_back(std::make_unique<LinkIo>(name, l == 0 ? c.bind : *c.gcs_bind, c.peer_timeout_s));
+        sockets_.push_back(
+            std::make_unique<mr::UdpLink>(open_link(name, l == 0 ? c.bind : *c.gcs_bind, c.peer_timeout_s)));
         listeners_.emplace_back();
-        const auto local = sockets_.back()->socket.local_address();
+        const auto local = sockets_.back()->local_address();
         log_.info("link.open", {{"link", name}, {"instance", spec.instance}, {"sysid", static_cast<int>(c.px4.sysid)},
                                 {"local", mr::to_string(local)}, {"port", static_cast<int>(local.port)},
                                 {"shared", shared_link}});
@@ -53,40 +61,31 @@ AircraftGroup::AircraftGroup(std::vector<AircraftSpec> specs, bool shared_link, 
 double AircraftGroup::sim_time() const { return aircraft_.empty() ? 0.0 : aircraft_.front().loop->time(); }
 
 void AircraftGroup::receive_all() {
+  // Up to 1024 datagrams per link and physics frame: a shared link carries every aircraft's setpoints and
+  // commands (100 vehicles at 30 Hz are ~35 per 10 ms frame), and a flooding sender still leaves the physics
+  // its frame.
+  constexpr std::size_t kMaxPerFrame = 1024;
   std::array<std::uint8_t, 65536> buffer{};
   for (std::size_t s = 0; s < sockets_.size(); ++s) {
-    LinkIo& l = *sockets_[s];
-    for (;;) {  // drain every datagram waiting
-      const mr::ReceiveResult r = l.socket.receive(buffer);
-      if (r.status != mr::IoStatus::done) break;
-      const std::span<const std::uint8_t> datagram(buffer.data(), r.size);
-      const auto admit = l.peer.admit(r.from, Clock::now(), [&] { return mavlink::holds_checked_frame(datagram); });
-      if (admit == mr::PeerLock::Admit::refused) {
-        ++l.refused;
-        continue;
-      }
-      if (admit == mr::PeerLock::Admit::locked) {
-        log_.info("link.peer", {{"link", l.name}, {"instance", aircraft_.at(listeners_[s].front().first).spec.instance},
-                                {"peer", mr::to_string(r.from)}, {"replaced", l.peer.replaced()}});
+    mr::UdpLink& l = *sockets_[s];
+    l.drain(buffer, Clock::now(), [&](const mr::LinkDatagram& d) {
+      if (d.peer_locked) {
+        log_.info("link.peer", {{"link", l.name()}, {"instance", aircraft_.at(listeners_[s].front().first).spec.instance},
+                                {"peer", mr::to_string(d.from)}, {"replaced", d.peer_replaced}});
       }
       // On a shared link every aircraft parses the datagram and keeps what is addressed to it (PX4 drops
       // commands and setpoints for other system ids, and so does Px4Node).
-      for (const auto& [a, link] : listeners_[s]) aircraft_[a].loop->receive(link, datagram);
-    }
+      for (const auto& [a, link] : listeners_[s]) aircraft_[a].loop->receive(link, d.bytes);
+    }, kMaxPerFrame);
   }
 }
 
 void AircraftGroup::send_all() {
   for (Aircraft& a : aircraft_) {
     for (std::size_t link = 0; link < a.socket_of_link.size(); ++link) {
-      LinkIo& l = *sockets_[a.socket_of_link[link]];
+      mr::UdpLink& l = *sockets_[a.socket_of_link[link]];
       for (const auto& f : a.loop->take_outgoing(link)) {
-        if (!l.peer.peer()) break;  // nobody to talk to yet: PX4 drops too
-        if (l.socket.send_to(f.bytes(), *l.peer.peer()).status == mr::IoStatus::done) {
-          ++l.sent;
-        } else {
-          ++l.send_errors;
-        }
+        if (l.send(f) == mr::SendOutcome::no_peer) break;  // nobody to talk to yet: PX4 drops too
       }
     }
   }
@@ -128,14 +127,14 @@ void AircraftGroup::run(const app::StopSignal& stop) {
 void AircraftGroup::log_counters() const {
   for (const Aircraft& a : aircraft_) {
     for (std::size_t i = 0; i < a.socket_of_link.size(); ++i) {
-      const LinkIo& l = *sockets_[a.socket_of_link[i]];
+      const mr::UdpLink& l = *sockets_[a.socket_of_link[i]];
       const auto& ps = a.loop->node(i).parser_stats();
       const auto& nc = a.loop->node(i).counters();
       const auto& pc = a.loop->node(i).param_counters();
       const auto& mc = a.loop->node(i).mission_counters();
       // The socket's own counts (foreign senders, frames out) are the link's, shared on a shared link.
       log_.info("vehicle_sim.link",
-                {{"link", l.name}, {"instance", a.spec.instance}, {"sysid", static_cast<int>(a.spec.config.px4.sysid)},
+                {{"link", l.name()}, {"instance", a.spec.instance}, {"sysid", static_cast<int>(a.spec.config.px4.sysid)},
                  {"frames_in", ps.frames}, {"parser_errors", ps.errors()},
                  {"unsigned_rejected", ps.unsigned_rejected}, {"replay", ps.replay}, {"bad_signature", ps.bad_signature},
                  {"signing_rejected", px4sim::signing_rejections(ps, nc)},
@@ -144,7 +143,8 @@ void AircraftGroup::log_counters() const {
                  {"setpoints_accepted", nc.setpoints_accepted}, {"setpoints_rejected", nc.setpoints_rejected},
                  {"param_sets", pc.sets_accepted}, {"param_sets_refused", pc.sets_refused},
                  {"mission_uploads", mc.uploads}, {"mission_uploads_failed", mc.uploads_failed},
-                 {"foreign_refused", l.refused}, {"frames_out", l.sent}, {"send_errors", l.send_errors}});
+                 {"foreign_refused", l.stats().rx_foreign}, {"frames_out", l.stats().tx_frames},
+                 {"send_errors", l.stats().drop_would_block + l.stats().tx_errors}});
     }
   }
 }

@@ -13,8 +13,7 @@
 #include "sim_config.hpp"
 #include "vdt/app/logger.hpp"
 #include "vdt/app/stop_signal.hpp"
-#include "vdt/mavlink_router/peer_lock.hpp"
-#include "vdt/mavlink_router/udp_socket.hpp"
+#include "vdt/mavlink_router/udp_link.hpp"
 #include "vehicle_loop.hpp"
 
 namespace vdt::vehicle_sim {
@@ -43,13 +42,6 @@ class AircraftGroup {
   [[nodiscard]] double sim_time() const;
 
  private:
-  struct LinkIo {
-    LinkIo(std::string link_name, const mavlink_router::Ipv4Address& bind, double peer_timeout_s);
-    std::string name;
-    mavlink_router::UdpSocket socket;
-    mavlink_router::PeerLock peer;
-    std::uint64_t refused = 0, sent = 0, send_errors = 0;
-  };
   struct Aircraft {
     AircraftSpec spec;
     std::unique_ptr<VehicleLoop> loop;
@@ -65,7 +57,7 @@ class AircraftGroup {
   const app::Logger& log_;
   double physics_rate_hz_;
   double speed_;
-  std::vector<std::unique_ptr<LinkIo>> sockets_;
+  std::vector<std::unique_ptr<mavlink_router::UdpLink>> sockets_;  // server links, PX4's UDP link
   std::vector<Aircraft> aircraft_;
   // For each socket, who hears its datagrams: (aircraft, that aircraft's link index).
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> listeners_;

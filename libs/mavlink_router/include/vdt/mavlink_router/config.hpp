@@ -30,6 +30,9 @@ struct EndpointConfig {
   MsgIdFilter filter;  // what this endpoint is sent
   // Server: a locked peer silent this long may be replaced by the next sender.
   std::chrono::nanoseconds peer_timeout = std::chrono::seconds(5);
+  // Client: also accept datagrams from another host that sends from the peer's port (a remote aircraft that
+  // answers from another of its addresses). Not read from YAML; the gateway sets it with its allow_remote.
+  bool client_match_port_only = false;
 };
 
 inline constexpr std::size_t kMaxEndpointsInConfig = 64;  // the routing masks are 64 bits

@@ -1,8 +1,8 @@
 #pragma once
 
-// One UDP endpoint of the router: its socket, its stream parser (router mode: unknown ids delivered
-// unchecked), its peer and its counters. Server mode binds the configured address and replies to the locked
-// peer (PeerLock); client mode binds an ephemeral local port and talks to the configured address only.
+// One UDP endpoint of the router: a UdpLink (socket, peer, filter, counters; server mode binds the configured
+// address and replies to the locked peer, client mode talks to the configured address only) and its stream
+// parser (router mode: unknown ids delivered unchecked).
 
 #include <chrono>
 #include <cstdint>
@@ -14,8 +14,7 @@
 #include "vdt/mavlink/parser.hpp"
 #include "vdt/mavlink_router/config.hpp"
 #include "vdt/mavlink_router/endpoint_stats.hpp"
-#include "vdt/mavlink_router/peer_lock.hpp"
-#include "vdt/mavlink_router/udp_socket.hpp"
+#include "vdt/mavlink_router/udp_link.hpp"
 
 namespace vdt::mavlink_router {
 
@@ -40,27 +39,15 @@ class Endpoint {
   template <class OnPeerReplaced, class Sink>
   RxOutcome receive(std::span<std::uint8_t> buffer, Clock::time_point now, OnPeerReplaced&& on_peer_replaced,
                     Sink&& sink) {
-    const ReceiveResult r = socket_.receive(buffer);
-    if (r.status == IoStatus::would_block) {
-      return {};
+    const LinkReceive r = link_.receive(buffer, now);
+    if (r.status != LinkReceive::Status::admitted) {
+      return {r.taken, false};
     }
-    if (r.status == IoStatus::failed) {
-      ++stats_.rx_errors;
-      // An oversize datagram has been consumed, so keep draining; a socket error would only repeat.
-      return {r.size > 0, false};
-    }
-    RxOutcome out{true, false};
-    if (!admit(r.from, buffer.first(r.size), now, out)) {
-      ++stats_.rx_foreign;
-      return out;
-    }
-    if (out.peer_replaced) {
+    if (r.datagram.peer_replaced) {
       on_peer_replaced();
     }
-    ++stats_.rx_datagrams;
-    stats_.rx_bytes += r.size;
-    parser_.feed_datagram(buffer.first(r.size), sink);
-    return out;
+    parser_.feed_datagram(r.datagram.bytes, sink);
+    return {true, r.datagram.peer_replaced};
   }
 
   template <class Sink>
@@ -70,25 +57,20 @@ class Endpoint {
   }
 
   // Sends one frame as one datagram to the peer, unless the filter refuses it or there is no peer yet.
-  void send(const mavlink::Frame& frame) noexcept;
+  void send(const mavlink::Frame& frame) noexcept { (void)link_.send(frame); }
 
-  [[nodiscard]] const EndpointConfig& config() const noexcept { return config_; }
-  [[nodiscard]] const std::string& name() const noexcept { return config_.name; }
-  [[nodiscard]] int fd() const noexcept { return socket_.fd(); }
-  [[nodiscard]] const Ipv4Address& local_address() const noexcept { return socket_.local_address(); }
+  [[nodiscard]] const EndpointConfig& config() const noexcept { return link_.config(); }
+  [[nodiscard]] const std::string& name() const noexcept { return link_.name(); }
+  [[nodiscard]] int fd() const noexcept { return link_.fd(); }
+  [[nodiscard]] const Ipv4Address& local_address() const noexcept { return link_.local_address(); }
   // Where frames go: the configured address (client) or the locked peer (server; nullopt before the first).
-  [[nodiscard]] std::optional<Ipv4Address> peer() const noexcept;
-  [[nodiscard]] const EndpointStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] std::optional<Ipv4Address> peer() const noexcept { return link_.peer(); }
+  [[nodiscard]] const EndpointStats& stats() const noexcept { return link_.stats(); }
   [[nodiscard]] const mavlink::ParserStats& parser_stats() const noexcept { return parser_.stats(); }
 
  private:
-  bool admit(const Ipv4Address& from, std::span<const std::uint8_t> datagram, Clock::time_point now, RxOutcome& out);
-
-  EndpointConfig config_;
-  UdpSocket socket_;
+  UdpLink link_;
   mavlink::StreamParser parser_;
-  PeerLock lock_;
-  EndpointStats stats_;
 };
 
 }  // namespace vdt::mavlink_router

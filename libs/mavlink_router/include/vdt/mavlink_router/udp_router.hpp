@@ -41,7 +41,7 @@ class UdpRouter {
   // Largest datagram per socket read (one UDP datagram can be at most 65507 bytes of payload on IPv4).
   static constexpr std::size_t kReceiveBuffer = 65536;
   // Datagrams read from one socket per wake-up, so a flooding endpoint cannot starve the others.
-  static constexpr std::size_t kBurst = 64;
+  static constexpr std::size_t kBurst = kReceiveBurst;
 
   // Opens every endpoint's socket; throws SocketError (naming the address) or RouterError.
   explicit UdpRouter(const RouterConfig& config);

@@ -56,18 +56,22 @@ std::optional<std::string> read_all(const std::string& path, const char* where) 
   return std::nullopt;
 }
 
-// Every key of an accepted document can be read as text or walked.
-void walk(const config::Node& n, int depth) {
+// Every key of an accepted document can be read as text or walked. Only the first few refusals of a document
+// are provoked: each builds its message and unwinds, and documents of thousands of nulls (",,,,") had the YAML
+// target spend a third of its time there, at a quarter of its rate.
+constexpr int kRefusalsPerDocument = 16;
+
+void walk(const config::Node& n, int depth, int& refusals) {
   if (depth > 64) return;
   if (n.is_map()) {
-    for (const auto& k : n.keys()) walk(n.child(k), depth + 1);
+    for (const auto& k : n.keys()) walk(n.child(k), depth + 1, refusals);
   } else if (n.is_sequence()) {
-    for (const auto& e : n.elements()) walk(e, depth + 1);
-  } else {
+    for (const auto& e : n.elements()) walk(e, depth + 1, refusals);
+  } else if (refusals < kRefusalsPerDocument) {
     try {
       (void)n.as<std::string>();
     } catch (const config::ConfigError&) {
-      // a null or other non-scalar: refused with a typed error, as it should be
+      ++refusals;  // a null or other non-scalar: refused with a typed error, as it should be
     }
   }
 }
@@ -133,7 +137,8 @@ std::optional<std::string> check_aerodb(Bytes input) {
 std::optional<std::string> check_yaml_config(Bytes input) {
   try {
     auto doc = config::Document::parse(std::string(text_of(input)), "fuzz.yaml");
-    walk(doc.root(), 0);
+    int refusals = 0;
+    walk(doc.root(), 0, refusals);
   } catch (const config::ConfigError&) {
     return std::nullopt;
   } catch (const std::exception& e) {

@@ -3,12 +3,12 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <stdexcept>
 
+#include "vdt/app/pacer.hpp"
 #include "vdt/app/realtime.hpp"
 
 namespace vdt::twin {
@@ -18,25 +18,6 @@ std::int64_t clock_ns(clockid_t clock) {
   timespec ts{};
   clock_gettime(clock, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-// Sleeps until an absolute instant of CLOCK_MONOTONIC: a late wake does not push the next deadline back.
-void sleep_until_ns(std::int64_t deadline_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-  // An absolute sleep can return early: libfaketime shifts TIMER_ABSTIME deadlines by its offset even with
-  // FAKETIME_DONT_FAKE_MONOTONIC, and a twin host under a clock 10 s ahead then stepped at 56 times real time.
-  // The rest is slept relative to the monotonic clock, which it does not fake.
-  for (std::int64_t left = deadline_ns - clock_ns(CLOCK_MONOTONIC); left > 0;
-       left = deadline_ns - clock_ns(CLOCK_MONOTONIC)) {
-    timespec rel{};
-    rel.tv_sec = static_cast<time_t>(left / 1'000'000'000);
-    rel.tv_nsec = static_cast<long>(left % 1'000'000'000);
-    nanosleep(&rel, nullptr);
-  }
 }
 
 // The names, comma separated, cut to about `limit` characters with a count of the rest: a health detail is a
@@ -278,10 +259,20 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
   // then (as before, when it ran at its instant: inputs were drained before the wait), and its states are held
   // until the wall clock reaches that instant (its deadline), so a state is never handed out before the instant
   // it is stamped with, nor later by the time the worker takes to compute its group.
-  std::int64_t k = 0;
+  // Pacer tick k is step k+1. A worker more than the stall threshold behind skips whole state periods up to
+  // the present, so the next state still falls on the grid.
+  using Steady = std::chrono::steady_clock;
+  const auto steady_at = [](std::int64_t mono_ns) { return Steady::time_point(std::chrono::nanoseconds(mono_ns)); };
+  app::PacerConfig pace;
+  pace.period = std::chrono::nanoseconds(dt_ns);
+  pace.policy = app::OverrunPolicy::skip;
+  pace.late_after = std::chrono::nanoseconds(stall_ns);
+  pace.skip_unit = steps_per_state;
+  app::Pacer pacer(steady_at(epoch_mono + dt_ns), pace);
 
   while (!stop.stop_requested()) {
     drain();
+    const std::int64_t k = pacer.tick();
     const std::int64_t deadline = epoch_mono + (k + 1) * dt_ns;
     if (!config_.lockstep) {
       // The stamps say when a state was valid on this host's wall clock. If that clock steps (NTP, an
@@ -294,10 +285,10 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
     }
     const std::int64_t stamp = config_.lockstep ? clock_ns(CLOCK_REALTIME) : epoch_real + (k + 1) * dt_ns;
     w.fleet->step(stamp);
-    ++k;
-    if (!config_.lockstep) sleep_until_ns(deadline);
+    if (!config_.lockstep) pacer.sleep();
     const bool handed_states = w.output.flush();
     const std::int64_t done = clock_ns(CLOCK_MONOTONIC);
+    const std::int64_t next_deadline = deadline + dt_ns;
     const bool finished = config_.duration_s > 0 && w.fleet->time_s() >= config_.duration_s - 1e-9;
     {
       std::lock_guard lock(w.stats_mutex);
@@ -310,7 +301,7 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
         }
         w.stats.cpu_s = static_cast<double>(clock_ns(CLOCK_THREAD_CPUTIME_ID)) * 1e-9;
       }
-      if (!config_.lockstep && done > epoch_mono + (k + 1) * dt_ns) ++w.stats.late_steps;
+      if (!config_.lockstep && done > next_deadline) ++w.stats.late_steps;
     }
     if (finished) {
       std::lock_guard lock(w.stats_mutex);
@@ -318,15 +309,14 @@ void FleetScheduler::run(Worker& w, std::stop_token stop) {
       w.finished = true;
       return;
     }
-    if (config_.lockstep) continue;
-    const std::int64_t behind = done - (epoch_mono + (k + 1) * dt_ns);
-    const auto now = std::chrono::steady_clock::now();
-    if (behind > stall_ns) {
-      // Skip whole state periods up to the present, so the next state still falls on the grid.
-      const std::int64_t periods = behind / (steps_per_state * dt_ns) + 1;
-      const std::int64_t skip = periods * steps_per_state;
-      k += skip;
-      stall(w, behind, skip, now);
+    if (config_.lockstep) {
+      pacer.advance(pacer.deadline());  // no wall deadlines: every step is on time
+      continue;
+    }
+    const std::int64_t skipped = pacer.advance(steady_at(done));
+    const auto now = Steady::now();
+    if (skipped > 0) {
+      stall(w, done - next_deadline, skipped, now);
     } else {
       recover_if_quiet(w, now);
     }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "messages.hpp"
+#include "vdt/app/pacer.hpp"
 #include "vdt/app/realtime.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
@@ -282,7 +283,7 @@ struct Gateway::Impl {
   // trigger just sleeps.
   void wait_handing_over(Steady::time_point deadline, std::stop_token stop) {
     if (!hand_over_arrivals) {
-      std::this_thread::sleep_until(deadline);
+      app::sleep_until(deadline);
       return;
     }
     while (!stop.stop_requested()) {
@@ -455,19 +456,20 @@ void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
   // ones after it. The twin_arrival trigger ticks `phase` after each slot's due time, when its fallback is due.
   const auto origin = im.start.steady + first.tick_phase();
   const auto elapsed = Steady::now() - origin;
-  auto next = origin + (elapsed.count() <= 0 ? 0 : elapsed / period + 1) * period;
-  std::this_thread::sleep_until(next);
+  // After a stall (more than a period behind) the missed ticks are skipped, never burst: a burst of
+  // setpoints would carry the same twin state several times within PX4's rate.
+  app::PacerConfig pace;
+  pace.period = period;
+  pace.policy = app::OverrunPolicy::skip;
+  pace.late_after = period;
+  app::Pacer pacer(origin + (elapsed.count() <= 0 ? 0 : elapsed / period + 1) * period, pace);
+  app::sleep_until(pacer.deadline());
   while (!stop.stop_requested()) {
     im.tick_all();
-    im.ticks.fetch_add(1, std::memory_order_relaxed);
-    next += period;
-    const auto now = Steady::now();
-    if (now > next + period) {
-      // More than a period behind (the machine stalled): skip the missed ticks instead of bursting them.
-      im.overruns.fetch_add(1, std::memory_order_relaxed);
-      next = now;
-    }
-    im.wait_handing_over(next, stop);
+    pacer.advance(Steady::now());
+    im.ticks.store(pacer.counts().ticks, std::memory_order_relaxed);
+    im.overruns.store(pacer.counts().overruns, std::memory_order_relaxed);
+    im.wait_handing_over(pacer.deadline(), stop);
   }
 
   // Let go of every aircraft that still follows its twin, with the configured action.
@@ -488,8 +490,8 @@ void Gateway::run(std::stop_token stop, std::chrono::milliseconds drain) {
     }
     if (!busy || Steady::now() >= end) break;
     im.tick_all();
-    next += period;
-    std::this_thread::sleep_until(next);
+    pacer.advance(Steady::now());
+    pacer.sleep();
   }
   for (auto& ch : im.channels) im.publish_status(*ch, true);
 }

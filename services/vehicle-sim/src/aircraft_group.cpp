@@ -2,8 +2,8 @@
 
 #include <array>
 #include <chrono>
-#include <thread>
 
+#include "vdt/app/pacer.hpp"
 #include "vdt/mavlink/error.hpp"
 
 namespace vdt::vehicle_sim {
@@ -104,22 +104,23 @@ void AircraftGroup::log_modes() {
 }
 
 void AircraftGroup::run(const app::StopSignal& stop) {
-  const auto start = Clock::now();
-  const double dt = 1.0 / physics_rate_hz_;
-  std::uint64_t frames = 0;
+  // Every frame steps the models by 1 / physics_rate_hz; frames due at that period / speed of wall time. A
+  // model that falls behind catches up frame by frame (simulated time never jumps); a frame more than 50 ms
+  // late is an overrun.
+  app::PacerConfig pace;
+  pace.period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(1.0 / physics_rate_hz_ / speed_));
+  pace.policy = app::OverrunPolicy::catch_up;
+  pace.late_after = std::chrono::milliseconds(50);
+  app::Pacer pacer(Clock::now(), pace);
   while (!stop.stop_requested()) {
     receive_all();
     for (Aircraft& a : aircraft_) a.loop->step();
     send_all();
     log_modes();
-    ++frames;
-    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(static_cast<double>(frames) * dt / speed_));
-    if (Clock::now() > deadline + std::chrono::milliseconds(50)) {
-      ++overruns_;  // the models could not keep up; time stretches rather than jumping
-    } else {
-      std::this_thread::sleep_until(deadline);
-    }
+    pacer.advance(Clock::now());
+    overruns_ = pacer.counts().overruns;
+    pacer.sleep();
   }
   log_counters();
 }

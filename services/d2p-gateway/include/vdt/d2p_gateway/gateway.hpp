@@ -33,7 +33,9 @@ struct GatewayHooks {
 
 struct GatewayStats {
   std::uint64_t ticks = 0;
-  std::uint64_t overruns = 0;  // ticks that started more than a period late (the schedule then skips ahead)
+  // Ticks that finished more than a period after their due time; the ticks then already a period past are
+  // skipped (vdt::app::Pacer, skip policy).
+  std::uint64_t overruns = 0;
   std::uint64_t send_failures = 0;
 };
 

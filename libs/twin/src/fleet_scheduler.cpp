@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <deque>
 #include <stdexcept>
 
+#include "vdt/app/inbox.hpp"
 #include "vdt/app/pacer.hpp"
 #include "vdt/app/realtime.hpp"
 
@@ -81,9 +81,7 @@ struct FleetScheduler::Worker {
   WorkerOutput output;
   std::unique_ptr<Fleet> fleet;  // touched only by the worker thread once it runs
 
-  std::mutex inbox_mutex;
-  std::condition_variable_any inbox_changed;
-  std::vector<std::function<void(Fleet&)>> inbox;
+  app::Inbox<std::function<void(Fleet&)>> inbox;  // commands and databases for this worker's vehicles
 
   mutable std::mutex stats_mutex;
   WorkerStats stats;
@@ -121,18 +119,13 @@ void FleetScheduler::start() {
 void FleetScheduler::stop() {
   for (auto& w : workers_) {
     if (!w->thread.joinable()) continue;
-    w->thread.request_stop();
-    w->inbox_changed.notify_all();
+    w->thread.request_stop();  // also wakes a worker waiting on its inbox
     w->thread.join();
   }
 }
 
 void FleetScheduler::post_to(Worker& w, std::function<void(Fleet&)> f) {
-  {
-    std::lock_guard lock(w.inbox_mutex);
-    w.inbox.push_back(std::move(f));
-  }
-  w.inbox_changed.notify_all();
+  w.inbox.post(std::move(f));
 }
 
 void FleetScheduler::post_to_all(const std::function<void(Fleet&)>& f) {
@@ -222,19 +215,13 @@ std::vector<WorkerStats> FleetScheduler::stats() const {
 
 void FleetScheduler::run(Worker& w, std::stop_token stop) {
   auto drain = [&w] {
-    std::vector<std::function<void(Fleet&)>> now;
-    {
-      std::lock_guard lock(w.inbox_mutex);
-      now.swap(w.inbox);
-    }
-    for (auto& f : now) f(*w.fleet);
+    for (auto& f : w.inbox.take_all()) f(*w.fleet);
   };
   // Before the database is known there is nothing to fly: wait for inputs without spinning.
   while (!stop.stop_requested()) {
     drain();
     if (w.fleet->started()) break;
-    std::unique_lock lock(w.inbox_mutex);
-    w.inbox_changed.wait_for(lock, stop, std::chrono::milliseconds(20), [&w] { return !w.inbox.empty(); });
+    w.inbox.wait_for(std::chrono::milliseconds(20), stop);
   }
   if (stop.stop_requested()) return;
   {

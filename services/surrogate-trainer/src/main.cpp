@@ -5,11 +5,10 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <deque>
-#include <mutex>
 #include <set>
 
 #include "job.hpp"
+#include "vdt/app/inbox.hpp"
 #include "vdt/bus/reader.hpp"
 #include "vdt/bus/writer.hpp"
 #include "vdt/runtime/health.hpp"
@@ -139,22 +138,14 @@ int main(int argc, char** argv) {
       return ok ? 0 : 1;
     }
 
-    std::mutex mutex;
-    std::deque<msg::TrainingRequest> requests;
+    vdt::app::Inbox<msg::TrainingRequest> requests;  // a training takes minutes: never on the listener's thread
     vdt::bus::Reader<msg::TrainingRequest> reader(
         ctx.bus(), vdt::bus::topics::training_request, [&](const msg::TrainingRequest& r, const vdt::bus::SampleMeta& m) {
-          if (!m.valid_data) return;
-          std::lock_guard lock(mutex);
-          requests.push_back(r);
+          if (m.valid_data) requests.post(r);
         });
     std::set<std::string> seen_jobs;
     while (!ctx.stop().wait_for(std::chrono::milliseconds(100))) {
-      std::deque<msg::TrainingRequest> todo;
-      {
-        std::lock_guard lock(mutex);
-        todo.swap(requests);
-      }
-      for (const auto& r : todo) {
+      for (const auto& r : requests.take_all()) {
         const std::string job = r.job_id().c_str();
         auto refuse = [&](const std::string& why) {
           ctx.log().warn("training.refused", {{"job", job}, {"reason", why}});

@@ -3,7 +3,9 @@
 # outside, without installing it: its control fields, its file list (programs, configs under /etc/vdt, data,
 # DDS profiles, launch files, PKI script, systemd units), that no file points back into the source or build
 # tree, and that programs run from the extracted tree with their installed configs (--check-config, which
-# loads the configs' data files too). Needs cpack and dpkg-deb; writes only into a temporary folder.
+# loads the configs' data files too). As root, it then installs it with dpkg, runs the installed programs with
+# /etc/vdt's configs, verifies the installed systemd units and purges it again (never where aam-vdt is already
+# installed). Needs cpack and dpkg-deb; otherwise writes only into a temporary folder.
 #   deploy/check-deb.sh BUILD_DIR [--keep DIR]     (DIR: also copy the .deb there)
 set -euo pipefail
 
@@ -93,6 +95,53 @@ if timeout 5 "$root/usr/bin/vehicle-sim" --config "$root/etc/vdt/vehicle-sim.yam
      >"$work/sim.out" 2>"$work/sim.err"; then :; fi
 grep -q '"vehicle_sim.ready"' "$work/sim.err" && ok "vehicle-sim ran from the extracted tree" \
   || fail "vehicle-sim from the extracted tree: $(tail -3 "$work/sim.err")"
+
+# Installed with dpkg (root only, and only where no aam-vdt is installed already, so a real installation is
+# never touched): dpkg accepts it with its dependencies, the programs run from /usr/bin with /etc/vdt's configs,
+# systemd-analyze verifies the installed units against the installed programs, and a purge leaves nothing.
+installed=0
+purge() { if ((installed)); then dpkg --purge aam-vdt >"$work/purge.log" 2>&1 || true; installed=0; fi; }
+trap 'purge; rm -rf "$work"' EXIT
+if [[ $(id -u) -ne 0 ]]; then
+  echo "skip: dpkg -i (needs root)"
+elif dpkg-query -W -f='${Status}' aam-vdt 2>/dev/null | grep -q 'install ok installed'; then
+  echo "skip: dpkg -i (aam-vdt is installed on this machine already; it is left alone)"
+elif [[ -e /usr/bin/vdt || -e /etc/vdt || -e /usr/share/vdt ]]; then
+  echo "skip: dpkg -i (an installation outside dpkg is in /usr or /etc/vdt; it is left alone)"
+elif ! dpkg -i "$deb" >"$work/dpkg.log" 2>&1; then
+  installed=1
+  fail "dpkg -i: $(tail -5 "$work/dpkg.log")"
+else
+  installed=1
+  ok "dpkg -i $(basename "$deb")"
+  /usr/bin/vdt --version >/dev/null 2>&1 && ok "/usr/bin/vdt runs" || fail "/usr/bin/vdt --version"
+  for svc in vehicle-sim d2p-gateway flight-dynamics aerodb-service recorder; do
+    if out=$("/usr/bin/$svc" --config "/etc/vdt/$svc.yaml" --check-config 2>&1); then
+      ok "installed $svc --check-config /etc/vdt/$svc.yaml"
+    else
+      fail "installed $svc --check-config: $out"
+    fi
+  done
+  if command -v systemd-analyze >/dev/null; then
+    # vdt@.service is a template: verify an instance of it, as systemctl would start one.
+    units=(/usr/lib/systemd/system/vdt.target)
+    cp /usr/lib/systemd/system/vdt@.service "$work/vdt@recorder.service"
+    cp /usr/lib/systemd/system/vdt-launch@.service "$work/vdt-launch@twin.service"
+    if out=$(systemd-analyze verify "${units[@]}" "$work/vdt@recorder.service" "$work/vdt-launch@twin.service" 2>&1); then
+      ok "systemd-analyze verify: vdt.target, vdt@recorder.service, vdt-launch@twin.service"
+    else
+      fail "systemd-analyze verify: $out"
+    fi
+  else
+    echo "skip: systemd-analyze (not installed)"
+  fi
+  purge
+  if [[ -e /usr/bin/vdt || -e /etc/vdt || -e /usr/share/vdt || -e /usr/lib/systemd/system/vdt@.service ]]; then
+    fail "dpkg --purge left files: $(ls -d /usr/bin/vdt /etc/vdt /usr/share/vdt /usr/lib/systemd/system/vdt@.service 2>/dev/null | tr '\n' ' ')"
+  else
+    ok "dpkg --purge aam-vdt leaves nothing of it"
+  fi
+fi
 
 if ((failures > 0)); then
   echo "$failures check(s) failed" >&2

@@ -40,11 +40,14 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   echo "== $t: $runs inputs"
   start=$(date +%s)
-  # rss_limit 4096: libFuzzer purges the allocator every second once the peak RSS passes half the limit, and
-  # ASan's store of allocation stacks grows with every new stack (a recursive parser makes many): at 2048 the
-  # YAML target passed 1 GB after 0.5 M inputs and fell from 2 500 to 150 inputs/s. Stacks of 10 frames (the
-  # default is 30) keep that store smaller and still name the allocating code in a report.
-  if ! ASAN_OPTIONS=detect_leaks=1:malloc_context_size=10 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 -rss_limit_mb=4096 \
+  # The fuzzer's own memory grows with ASan's store of allocation stacks (a recursive parser makes many new
+  # ones) and its quarantine, not with the parser (the YAML parser natively: 6 MB flat over 1 M inputs), and
+  # libFuzzer purges the allocator every second once the peak RSS passes half of -rss_limit_mb: at 2048 the
+  # YAML target passed 1 GB after 0.5 M inputs and fell from 2 500 to 150 inputs/s. So the RSS limit is 16 GB,
+  # while any single allocation over 2 GB (a length field believed) is still a finding (-malloc_limit_mb).
+  # Stacks of 10 frames (the default is 30) keep the store smaller and still name the allocating code.
+  if ! ASAN_OPTIONS=detect_leaks=1:malloc_context_size=10 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 \
+        -rss_limit_mb=16384 -malloc_limit_mb=2048 \
         -artifact_prefix="$build/fuzz/$t-crash-" -print_final_stats=1 "$corpus" "$seeds/$t" \
         2>"$build/fuzz/$t.log"; then
     echo "   FAILED: see $build/fuzz/$t.log"; status=1

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -28,6 +29,22 @@ bus::ParticipantOptions options(const std::string& name) {
   o.domain_id = vdt::testing::test_domain_id();
   return o;
 }
+
+// These tests put two participants in one process, which no service does. Fast DDS 2.9.1 can deadlock there
+// when a writer is deleted while a participant's lease expires (eProsima/Fast-DDS#6193, #6502): the main thread
+// delivers the writer's removal to the other participant in-process, holding the writer's mutex, and waits for
+// the event thread, which waits for that mutex. It happened once here, in AThousandVehiclesOnAKeyedTopicAreAllKept
+// on a machine loaded far beyond its cores. Without intraprocess delivery the removal goes over loopback, as it
+// does between services, and the cycle cannot form.
+class NoIntraprocessDelivery : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    eprosima::fastrtps::LibrarySettingsAttributes settings;
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  }
+};
+[[maybe_unused]] const auto* const kNoIntraprocess = ::testing::AddGlobalTestEnvironment(new NoIntraprocessDelivery);
 
 class BusTest : public ::testing::Test {
  protected:

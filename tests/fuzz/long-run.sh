@@ -44,9 +44,11 @@ for t in "${targets[@]}"; do
   # ones) and its quarantine, not with the parser (the YAML parser natively: 6 MB flat over 1 M inputs), and
   # libFuzzer purges the allocator every second once the peak RSS passes half of -rss_limit_mb: at 2048 the
   # YAML target passed 1 GB after 0.5 M inputs and fell from 2 500 to 150 inputs/s. So the RSS limit is 16 GB,
-  # while any single allocation over 2 GB (a length field believed) is still a finding (-malloc_limit_mb).
-  # Stacks of 10 frames (the default is 30) keep the store smaller and still name the allocating code.
-  if ! ASAN_OPTIONS=detect_leaks=1:malloc_context_size=10 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 \
+  # while any single allocation over 2 GB (a length field believed) is still a finding (-malloc_limit_mb), and
+  # allocation stacks are not stored (malloc_context_size=0): with 10 frames the store still grew ~0.7 MB per
+  # 1 000 inputs and the rate fell below 1 000/s by 2 M inputs. A report still has the faulting access's stack,
+  # and the saved input, rerun with ASAN_OPTIONS=malloc_context_size=30, gives the allocation's.
+  if ! ASAN_OPTIONS=detect_leaks=1:malloc_context_size=0 "$build/fuzz/${t}_fuzz" -runs="$runs" -timeout=10 \
         -rss_limit_mb=16384 -malloc_limit_mb=2048 \
         -artifact_prefix="$build/fuzz/$t-crash-" -print_final_stats=1 "$corpus" "$seeds/$t" \
         2>"$build/fuzz/$t.log"; then

@@ -41,7 +41,7 @@ for t in "${targets[@]}"; do
   echo "== $t: $runs inputs"
   start=$(date +%s)
   # The fuzzer's own memory grows with ASan's store of allocation stacks (a recursive parser makes many new
-  # ones) and its quarantine, not with the parser (the YAML parser natively: 6 MB flat over 1 M inputs), and
+  # ones) and its quarantine, not with the parser (the YAML parser natively: 6 MB flat over 0.95 M inputs), and
   # libFuzzer purges the allocator every second once the peak RSS passes half of -rss_limit_mb: at 2048 the
   # YAML target passed 1 GB after 0.5 M inputs and fell from 2 500 to 150 inputs/s. So the RSS limit is 16 GB,
   # while any single allocation over 2 GB (a length field believed) is still a finding (-malloc_limit_mb), and
